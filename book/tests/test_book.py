@@ -1,0 +1,54 @@
+"""The book builds, strictly, from the notebooks `make test` just executed, and each chapter
+page holds its figures. Runs last in `make test` (see the Makefile)."""
+import os
+import re
+import sys
+from pathlib import Path
+
+import pytest
+
+BOOK = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(BOOK))
+import build as book_build  # noqa: E402
+
+from pacman_lab.core.chapters import CHAPTERS  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def built():
+    src = os.environ.get("PACMAN_LAB_BOOK_SRC")
+    if not src:
+        pytest.fail("PACMAN_LAB_BOOK_SRC is not set: run this test through `make test`, which executes "
+                    "the notebooks into build/executed/fast first")
+    out = Path(os.environ.get("PACMAN_LAB_BOOK_OUT", BOOK.parent / "build" / "book-fast"))
+    stats = book_build.build(Path(src), out, "fast")
+    return out / "html", stats
+
+
+def test_index_lists_every_chapter(built):
+    html_dir, stats = built
+    index = (html_dir / "index.html").read_text()
+    for ch in CHAPTERS:
+        assert ch.section in index, ch.name
+    assert "execution time" in index
+
+
+@pytest.mark.parametrize("chapter", CHAPTERS, ids=lambda c: c.name)
+def test_chapter_page_has_figures(built, chapter):
+    html_dir, stats = built
+    page = html_dir / (Path(chapter.notebook).stem + ".html")
+    assert page.exists(), f"{page} missing: is {chapter.notebook} in notebooks/?"
+    text = page.read_text()
+    images = re.findall(r"<img [^>]*src=\"[^\"]+\"", text)
+    assert len(images) >= 1, f"{page.name} has no figure"
+    assert "Traceback" not in text
+
+
+def test_meshcat_viewer_is_shared(built):
+    html_dir, stats = built
+    scenes = sum(s["scenes"] for s in stats.values())
+    if scenes:
+        js = html_dir / "_static" / "meshcat_viewer.js"
+        assert js.exists() and js.stat().st_size > 100_000
+        for page in html_dir.glob("*.html"):
+            assert page.stat().st_size < 5_000_000, f"{page.name} embeds the viewer script"

@@ -1,0 +1,1 @@
+"""Core: run modes, seeds, paths, the paper's numbers, tables and reports."""

@@ -1,0 +1,60 @@
+"""The chapters: one per annex of DR 4.2 that pacman-lab rebuilds, in the deliverable's order.
+
+``pacman-lab list`` prints this table; ``pacman-lab run NAME`` imports ``module`` and calls its
+``run(Params.<mode>(), out)``.
+"""
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+from types import ModuleType
+
+
+@dataclass(frozen=True)
+class Chapter:
+    name: str
+    section: str
+    annex: str
+    title: str
+    reproduces: str
+    notebook: str
+
+    @property
+    def module_name(self) -> str:
+        return f"pacman_lab.{self.name}"
+
+    def load(self) -> ModuleType:
+        """Import the chapter's subpackage (its ``Params``, ``run`` and ``Results``)."""
+        return importlib.import_module(self.module_name)
+
+
+CHAPTERS: tuple[Chapter, ...] = (
+    Chapter("softhand_grasping", "1.2.1", "A.1", "Grasping with soft hands",
+            "batch SoftHand grasp simulation on kitchenware: Tables I-II, Figs 7, 9",
+            "01_softhand_grasping.ipynb"),
+    Chapter("box_grasping", "1.2.2", "A.2", "Grasp planning via bounding-box decomposition",
+            "MVBB grasp poses, old vs new method: Table I, Figs 2, 8, 9", "02_box_grasping.ipynb"),
+    Chapter("soft_rrt", "1.2.5", "A.5", "Sample-based planning for soft manipulators under task constraints",
+            "soft-RRT* under relaxed contact-force constraints: Figs 8-9", "05_soft_rrt.ipynb"),
+    Chapter("handoff_planning", "1.2.6", "A.6", "High-level planning for dual-arm goal-oriented tasks",
+            "semantic-graph Dijkstra handoff plans on Vito: Figs 4-8, Experiments 1-2",
+            "06_handoff_planning.ipynb"),
+    Chapter("contact_optimisation", "1.2.7", "A.7", "Environment-aware manipulation planning",
+            "contact-implicit trajectory optimisation, three planar tasks: Figs 3-8",
+            "07_contact_optimisation.ipynb"),
+)
+
+#: Annexes of the deliverable not yet rebuilt (wave 2): listed so nobody thinks them forgotten.
+PLANNED: tuple[tuple[str, str, str], ...] = (
+    ("1.2.3", "A.3", "one-shot learning of dexterous grasps (Tables 2-3, Figs 6-7)"),
+    ("1.2.4", "A.4", "tactile information-gain re-planning (Figs 4-5)"),
+)
+
+
+def by_name(name: str) -> Chapter:
+    """The chapter called ``name`` (or by its section/annex, e.g. ``1.2.1`` or ``A.1``)."""
+    for ch in CHAPTERS:
+        if name in (ch.name, ch.section, ch.annex, ch.annex.replace(".", "")):
+            return ch
+    known = ", ".join(ch.name for ch in CHAPTERS)
+    raise KeyError(f"unknown chapter {name!r}: known chapters are {known}")

@@ -1,0 +1,189 @@
+"""Run records: comparisons with the paper, provenance, and the files a chapter run writes.
+
+``write_report`` is what ``pacman-lab run`` calls after a chapter's ``run``; the notebooks show
+the same tables, figures and provenance inline.
+"""
+from __future__ import annotations
+
+import dataclasses
+import datetime as _dt
+import json
+import os
+import platform
+import subprocess
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .paths import REPO_ROOT
+from .tables import comparison_table, markdown_table
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """One quantity, the paper's value beside ours.
+
+    ``paper`` may be a ``PaperValue`` (its reference is taken from it) or a plain value.
+    """
+
+    quantity: str
+    paper: Any
+    ours: Any
+    unit: str = ""
+    note: str = ""
+    ref: str = ""
+
+    def __post_init__(self):
+        if hasattr(self.paper, "ref") and not self.ref:
+            object.__setattr__(self, "ref", self.paper.ref)
+        if hasattr(self.paper, "unit") and not self.unit:
+            object.__setattr__(self, "unit", self.paper.unit)
+
+    def to_dict(self) -> dict:
+        p = self.paper.value if hasattr(self.paper, "value") else self.paper
+        return {"quantity": self.quantity, "paper": to_jsonable(p), "ours": to_jsonable(self.ours),
+                "unit": self.unit, "ref": self.ref, "note": self.note}
+
+
+def to_jsonable(obj: Any) -> Any:
+    """Convert numpy types, dataclasses, tuples and paths into JSON-serialisable values."""
+    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
+        return {k: to_jsonable(v) for k, v in dataclasses.asdict(obj).items()}
+    if isinstance(obj, dict):
+        return {str(k): to_jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [to_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return to_jsonable(obj.tolist())
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, float) and (obj != obj or obj in (float("inf"), float("-inf"))):
+        return None
+    if isinstance(obj, Path):
+        return str(obj)
+    if hasattr(obj, "value") and hasattr(obj, "ref"):
+        return to_jsonable(obj.value)
+    return obj
+
+
+def git_commit() -> str:
+    """The checkout's commit (``+dirty`` when it has uncommitted changes), or ``unknown``."""
+    try:
+        sha = subprocess.run(["git", "rev-parse", "--short=12", "HEAD"], cwd=REPO_ROOT, capture_output=True,
+                             text=True, timeout=10).stdout.strip()
+        if not sha:
+            return "unknown"
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=REPO_ROOT,
+                               capture_output=True, text=True, timeout=10).stdout.strip()
+        return sha + ("+dirty" if dirty else "")
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
+def provenance(mode: str | None = None, seed: int | None = None, duration_s: float | None = None,
+               extra: dict | None = None) -> dict:
+    """Version, commit, mode, seed, machine, library versions and duration of a run."""
+    from importlib import metadata
+
+    from .. import __version__
+    from .modes import current_mode
+
+    libs = {}
+    for name in ("numpy", "scipy", "sapien", "pin", "casadi", "ompl", "trimesh", "networkx", "meshcat", "coacd"):
+        try:
+            libs[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            libs[name] = None
+    out = {
+        "pacman_lab": __version__,
+        "git_commit": git_commit(),
+        "mode": mode or current_mode(),
+        "seed": seed,
+        "machine": f"{platform.node()} {platform.machine()} {os.cpu_count()} cores, {platform.system()} {platform.release()}",
+        "python": platform.python_version(),
+        "libraries": libs,
+        "date": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+        "duration_s": None if duration_s is None else round(float(duration_s), 2),
+    }
+    if extra:
+        out.update(extra)
+    return out
+
+
+def provenance_markdown(prov: dict) -> str:
+    rows = [(k, v if not isinstance(v, dict) else ", ".join(f"{a} {b}" for a, b in v.items()))
+            for k, v in prov.items()]
+    return markdown_table(["", "value"], rows)
+
+
+def write_report(out: Path, chapter: Any, params: Any, results: Any, duration_s: float, mode: str) -> Path:
+    """Write ``results.json``, ``figures/*.png``, ``scenes/*.html`` and ``report.md`` into ``out``.
+
+    ``chapter`` is a ``pacman_lab.core.chapters.Chapter``. Returns the report path.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out = Path(out)
+    (out / "figures").mkdir(parents=True, exist_ok=True)
+    prov = provenance(mode=mode, seed=getattr(params, "seed", None), duration_s=duration_s)
+    comparisons = list(results.comparisons())
+    checks = results.checks(mode)
+    record = {
+        "chapter": chapter.name, "section": chapter.section, "annex": chapter.annex,
+        "provenance": prov, "params": to_jsonable(params),
+        "comparisons": [c.to_dict() for c in comparisons],
+        "checks": {k: bool(v) for k, v in checks.items()},
+        "results": to_jsonable(results.to_dict()),
+    }
+    tmp = out / "results.json.tmp"
+    tmp.write_text(json.dumps(record, indent=1, allow_nan=False))
+    tmp.replace(out / "results.json")
+
+    fig_names = []
+    for name, fig in results.figures().items():
+        fig.savefig(out / "figures" / f"{name}.png", dpi=110, bbox_inches="tight")
+        plt.close(fig)
+        fig_names.append(name)
+    scene_names = []
+    scenes = results.scenes()
+    if scenes:
+        (out / "scenes").mkdir(exist_ok=True)
+        for name, html in scenes.items():
+            (out / "scenes" / f"{name}.html").write_text(html)
+            scene_names.append(name)
+
+    parts = [f"# {chapter.section} ({chapter.annex}) {chapter.title}", "",
+             f"Reproduces: {chapter.reproduces}. Mode `{mode}`, seed {prov['seed']}, "
+             f"{duration_s:.1f} s.", "", "## The paper's numbers beside ours", "",
+             comparison_table(comparisons) if comparisons else "(no numeric comparison)", ""]
+    for name, table in results.tables().items():
+        parts += [f"## {name}", "", table, ""]
+    parts += ["## Where we differ and why", "", results.discussion(), "", "## Checks", "",
+              markdown_table(["check", "holds"], [(k, bool(v)) for k, v in checks.items()]), ""]
+    if fig_names:
+        parts += ["## Figures", ""] + [f"![{n}](figures/{n}.png)" for n in fig_names] + [""]
+    if scene_names:
+        parts += ["## 3-D scenes (open in a browser)", ""] + [f"- [{n}](scenes/{n}.html)" for n in scene_names] + [""]
+    parts += ["## Provenance", "", provenance_markdown(prov), ""]
+    path = out / "report.md"
+    path.write_text("\n".join(parts))
+    return path
+
+
+class Timer:
+    """``with Timer() as t: ...; t.seconds``"""
+
+    def __enter__(self):
+        self._t0 = time.perf_counter()
+        self.seconds = 0.0
+        return self
+
+    def __exit__(self, *exc):
+        self.seconds = time.perf_counter() - self._t0
+        return False
