@@ -1,0 +1,99 @@
+"""Benchmark of chapter 07 (A.7): solve time per task, SX vs MX graphs, linear solvers, growth with N.
+
+Usage:  OMP_NUM_THREADS=1 python benchmarks/bench_contact_optimisation.py [--paper] [--tasks a,b] [--quick]
+
+* per task: build time, IPOPT iterations, status and solve time at the chosen N (``--paper``: the
+  paper's N = 180/160/200, target <= 60 s each; default: the fast-mode N);
+* SX stage functions inside MX (Sec. V-D) vs MX stage functions vs the whole graph expanded to SX,
+  on one task: build time and the time IPOPT spent in function/derivative evaluations;
+* linear solvers: each one IPOPT can load here (MUMPS, SPRAL; MA27/MA57 of HSL are tried and the
+  loading error is recorded);
+* growth with N on one task.
+Results are written to benchmarks/results/contact_optimisation.json (all ratios from one run).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import sys
+import time
+from pathlib import Path
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+from pacman_lab.contact_optimisation import chapter as ch  # noqa: E402
+from pacman_lab.contact_optimisation import tasks as tk  # noqa: E402
+from pacman_lab.contact_optimisation.transcription import TrajectoryOptimiser  # noqa: E402
+from pacman_lab.core.paths import REPO_ROOT  # noqa: E402
+
+
+def _solve(task: str, N: int, **kw) -> dict:
+    model, prob = tk.build(task, N)
+    t0 = time.perf_counter()
+    opt = TrajectoryOptimiser(prob, **kw)
+    build = time.perf_counter() - t0
+    sol = opt.solve(require_success=False)
+    st = opt.solver_warm.stats() if len(sol.stats) > 1 else opt.solver.stats()
+    evals = sum(v for k, v in st.items() if k.startswith("t_proc_nlp"))
+    return {"task": task, "N": N, "n": sol.size["n"], "build_s": build, "solve_s": sol.solve_time,
+            "iterations": sol.iterations, "status": sol.status, "success": sol.success,
+            "last_stage_eval_s": evals, "stages": [(s["status"], s["iterations"], round(s["time"], 2)) for s in sol.stats]}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--paper", action="store_true", help="the paper's N per task")
+    ap.add_argument("--tasks", default=",".join(ch.ALL_TASKS))
+    ap.add_argument("--quick", action="store_true", help="skip the per-task solves (graph/solver/growth only)")
+    args = ap.parse_args(argv)
+    params = ch.Params.paper() if args.paper else ch.Params.fast()
+    out = {"machine": f"{platform.node()} {os.cpu_count()} cores", "python": platform.python_version(),
+           "mode": "paper" if args.paper else "fast", "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+
+    if not args.quick:
+        rows = []
+        for task in args.tasks.split(","):
+            r = _solve(task, params.n_of(task), max_iter=params.max_iter)
+            rows.append(r)
+            print(task, r["status"], r["iterations"], f"{r['solve_s']:.1f}s", flush=True)
+        out["per_task"] = rows
+
+    task, N = "disk_three_ts", 12
+    graphs = []
+    for graph in ("sx", "mx", "expand"):
+        r = _solve(task, N, graph=graph, max_iter=1500)
+        r["graph"] = graph
+        graphs.append(r)
+        print("graph", graph, r["status"], f"build {r['build_s']:.2f}s eval {r['last_stage_eval_s']:.2f}s", flush=True)
+    out["graphs"] = graphs
+
+    solvers = []
+    for ls in ("mumps", "spral", "ma27", "ma57"):
+        try:
+            r = _solve("disk_three_ts", 12, linear_solver=ls, max_iter=1500)
+            r["linear_solver"] = ls
+        except Exception as e:  # a solver that cannot be loaded reports why
+            r = {"linear_solver": ls, "error": str(e).splitlines()[0][:200]}
+        if r.get("status") in (None, "Invalid_Option") or "error" in r:
+            r.setdefault("error", r.get("status"))
+        solvers.append(r)
+        print("linear solver", ls, r.get("status", r.get("error")), flush=True)
+    out["linear_solvers"] = solvers
+
+    growth = []
+    for N in (6, 12, 24):
+        r = _solve("disk_three_ts", N, max_iter=1500)
+        growth.append(r)
+        print("growth N", N, r["status"], f"{r['solve_s']:.1f}s", flush=True)
+    out["growth"] = growth
+
+    path = REPO_ROOT / "benchmarks" / "results" / "contact_optimisation.json"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(out, indent=1))
+    print(path)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,148 @@
+"""Write notebooks/07_contact_optimisation.ipynb (output-free). Run: python notebooks/_make/make_07.py"""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from nbtools import code, md, write_notebook  # noqa: E402
+
+CELLS = [
+    md("""
+# 1.2.7 (A.7) Environment-aware manipulation planning
+
+Reproduces annex **A.7** of PaCMan DR 4.2 (Gabiccini, Artoni, Pannocchia, Gillis): planar
+manipulation plans with a-priori unspecified contact sequences, by direct transcription and
+IPOPT through CasADi.
+
+* **Sec. III-A, eq. 2-7**: the penalty model (exponential spring with its calibration pair,
+  static Coulomb friction, the sliding-velocity funnel, implicit midpoint with forces at the midpoints);
+* **Sec. III-B, eq. 8-9**: velocity-based time stepping (backward Euler, G = [N T], the
+  complementarity conditions 9a-c with the metric form H);
+* **Sec. IV-V, eq. 13**: the NLP, SX stage functions mapped inside an MX graph, homotopy;
+* **Sec. VI, Figs 3-8**: task (i) disk + two fingers + edges (and its grasp-and-lift variant),
+  task (ii) capsule + gripper in a hexagon, task (iii) in-hand rotation with three fingers (and its
+  time-stepping variant), each re-simulated forward and measured.
+
+Run time: fast mode (N = 20-40 per task, same T) a few minutes on 2 cores (more than the
+2-minute target on a loaded machine); paper mode (N = 180, 160, 200) several minutes per task
+(see `benchmarks/bench_contact_optimisation.py`).
+"""),
+    code("""
+from IPython.display import HTML, Markdown, display
+
+from pacman_lab.contact_optimisation import Params, run
+from pacman_lab.contact_optimisation import tasks as contact_tasks
+from pacman_lab.core import modes
+from pacman_lab.core.report import provenance, provenance_markdown
+"""),
+    code("""
+from pacman_lab.core import modes
+MODE = modes.current_mode()
+""", "parameters"),
+    code("""
+params = modes.params_for(Params, MODE)
+params
+"""),
+    md("""
+## Chosen geometry (one place, fixed)
+
+The figures' images are not in the text. Edge positions, sizes, masses, workspace limits and
+cost weights are our choices, stated in `tasks.GEOMETRY`; the homotopy stages of the penalty
+model (the funnel opened, then closed to c3 = 5 mm/s) and of the time-stepping complementarity
+penalty are listed beside them.
+"""),
+    code("""
+contact_tasks.GEOMETRY
+"""),
+    code("""
+contact_tasks.PENALTY_HOMOTOPY, contact_tasks.FUNNEL_PENALTY, contact_tasks.TS_HOMOTOPY
+"""),
+    md("""
+## Solve all tasks
+
+Each task is built as a multi-stage NLP (13), solved by IPOPT (MUMPS) over its homotopy stages,
+warm-started stage to stage; then the controls are replayed by an independent forward
+integration of the same contact model, and the use of the environment is measured.
+"""),
+    code("""
+results = run(params, out=None, progress=True)
+"""),
+    md("""
+## Problem sizes, IPOPT statistics (beside the paper's n)
+"""),
+    code("""
+tables = results.tables()
+display(Markdown(tables["solves"]))
+display(Markdown(tables["comparison"]))
+"""),
+    md("""
+## Task (i): disk, two fingers, environment edges (Figs 3-4)
+
+Scenario (initial state faint, final state solid, workspace limits dotted), finger forces,
+environment forces (e0, e1) and the object's x against the low-weight suggested trajectory.
+"""),
+    code("""
+figs = results.figures()
+figs["disk_env"]
+"""),
+    md("""
+Variant without workspace limits and with the force of e1 penalised (the grasp-and-lift of the
+accompanying video):
+"""),
+    code("""
+figs["disk_env_lift"]
+"""),
+    md("""
+## Task (ii): capsule, underactuated gripper, six-edge polygon (Figs 5-6)
+
+Time-stepping model; impulses are shown divided by h (mean forces over a step).
+"""),
+    code("""
+figs["capsule_gripper"]
+"""),
+    md("""
+## Task (iii): in-hand rotation with three fingers (Figs 7-8), and with time stepping
+"""),
+    code("""
+figs["disk_three"]
+"""),
+    code("""
+figs["disk_three_ts"]
+"""),
+    md("""
+## Animations (exported for the book)
+"""),
+    code("""
+scenes = results.scenes()
+for name, html in scenes.items():
+    display(Markdown(f"**{name}**"))
+    display(HTML(html))
+"""),
+    md("""
+## Checks: re-simulation, residuals, emergent environment use
+"""),
+    code("""
+display(Markdown(tables["checks"]))
+display(Markdown(tables["emergent"]))
+display(Markdown(results.discussion()))
+"""),
+    code("""
+checks = results.checks(MODE)
+checks
+"""),
+    code("""
+assert all(checks.values()), {k: v for k, v in checks.items() if not v}
+"""),
+    md("""
+## Provenance
+"""),
+    code("""
+display(Markdown(provenance_markdown(provenance(MODE, params.seed))))
+"""),
+]
+
+if __name__ == "__main__":
+    out = Path(__file__).resolve().parents[1] / "07_contact_optimisation.ipynb"
+    write_notebook(out, CELLS)
+    print(out)

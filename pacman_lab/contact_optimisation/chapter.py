@@ -1,0 +1,374 @@
+"""Chapter 1.2.7 (A.7): contact-implicit trajectory optimisation, Params / run / Results."""
+from __future__ import annotations
+
+import json
+import os
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ..core.paper_values import A7
+from ..core.report import Comparison, to_jsonable
+from ..core.seeds import DEFAULT_SEED
+from ..core.tables import comparison_table, markdown_table
+from . import resim as rs
+from . import tasks as tk
+from .transcription import OK_STATUSES, TrajectoryOptimiser
+
+ALL_TASKS = ("disk_env", "disk_env_lift", "capsule_gripper", "disk_three", "disk_three_ts")
+F_ON = 0.1  # N, a penalty contact counts as active above this normal force
+LAMBDA_ON_FRACTION = 0.1  # time stepping: active when lambda_N > 0.1 lambda_ref
+
+
+@dataclass(frozen=True)
+class Params:
+    """Every knob of the chapter; geometry and weights live in ``tasks.GEOMETRY`` (fixed)."""
+
+    seed: int = DEFAULT_SEED  # no randomness in the solves; kept for the common interface
+    tasks: tuple[str, ...] = ALL_TASKS
+    N: tuple[tuple[str, int], ...] = (("disk_env", 180), ("disk_env_lift", 180), ("capsule_gripper", 160),
+                                     ("disk_three", 200), ("disk_three_ts", 200))  # intervals per task (Sec. VI)
+    max_iter: int = 3000  # IPOPT iterations per homotopy stage
+    tol: float = 1e-6  # IPOPT tolerance
+    linear_solver: str = "mumps"  # no HSL here (MA57 of Sec. V-C unavailable)
+    graph: str = "sx"  # SX stage functions mapped inside an MX graph (Sec. V-D)
+    resimulate: bool = True
+    animation_frames: int = 40
+
+    @classmethod
+    def paper(cls) -> "Params":
+        """The paper's N (and so h = T/N): 180, 160, 200 (Sec. VI-A.1, VI-A.2, VI-B)."""
+        return cls()
+
+    @classmethod
+    def fast(cls) -> "Params":
+        """Same tasks, horizons T and code; fewer intervals N (larger h)."""
+        return cls(N=(("disk_env", 20), ("disk_env_lift", 20), ("capsule_gripper", 20), ("disk_three", 40),
+                      ("disk_three_ts", 20)), max_iter=1500, animation_frames=16)
+
+    def n_of(self, task: str) -> int:
+        return dict(self.N)[task]
+
+
+@dataclass
+class TaskResult:
+    task: str
+    spec: tk.TaskSpec
+    N: int
+    h: float
+    size: dict
+    stats: list
+    success: bool
+    build_time: float
+    residuals: dict
+    resim: dict
+    emergent: dict
+    series: dict  # time series for the figures (physical units)
+    geometry: dict
+
+    @property
+    def status(self) -> str:
+        return self.stats[-1]["status"] if self.stats else "not run"
+
+    @property
+    def iterations(self) -> int:
+        return int(sum(s["iterations"] for s in self.stats))
+
+    @property
+    def solve_time(self) -> float:
+        return float(sum(s["time"] for s in self.stats))
+
+    def record(self) -> dict:
+        return {"task": self.task, "title": self.spec.title, "model": self.spec.model, "N": self.N, "h": self.h,
+                "T": self.spec.T, "size": self.size, "stats": self.stats, "success": self.success,
+                "status": self.status, "iterations": self.iterations, "solve_time": self.solve_time,
+                "build_time": self.build_time, "residuals": self.residuals, "resim": self.resim,
+                "emergent": self.emergent}
+
+
+def solve_task(task: str, N: int, params: Params, require_success: bool = False):
+    """Build and solve one task; returns (model, problem, optimiser, solution)."""
+    model, prob = tk.build(task, N)
+    opt = TrajectoryOptimiser(prob, graph=params.graph, linear_solver=params.linear_solver,
+                              max_iter=params.max_iter, tol=params.tol)
+    sol = opt.solve(require_success=require_success)
+    return model, prob, opt, sol
+
+
+def _analyse(task: str, model, prob, sol, params: Params) -> tuple[dict, dict, dict, dict]:
+    p = np.asarray(prob.homotopy[len(sol.stats) - 1])
+    spec = tk.TASKS[task]
+    if spec.model == "penalty":
+        tr = rs.penalty_trajectories(model, prob, sol.W, p)
+        res = rs.penalty_residuals(model, prob, sol.W, p)
+        em = rs.emergent_penalty(tr, F_ON, model.n_fingers)
+        X = tr["X"]
+        series = {"t": tr["t"], "tm": tr["tm"], "q": X[0:3].T, "fingers": X[6 : 6 + 2 * model.n_fingers].T,
+                  "fN": tr["fN"], "fT": tr["fT"], "slip": tr["slip"], "names": tr["names"], "ref": prob.ref,
+                  "n_fingers": model.n_fingers}
+        em.update(_penalty_claims(task, tr, model, prob))
+        sim = rs.resimulate_penalty(model, prob, sol.W, p) if params.resimulate else None
+    else:
+        lam_ref = prob.meta["lam_ref"]
+        tr = rs.ts_trajectories(model, prob, sol.W, p)
+        res = rs.ts_residuals(model, prob, sol.W, p, lam_ref)
+        em = _ts_emergent(task, tr, model, lam_ref)
+        Q = tr["Q"]
+        tips = np.array([np.concatenate([np.asarray(x).ravel() for x in model.hand.tip_positions(Q[3:, k])])
+                         for k in range(Q.shape[1])]) if task == "capsule_gripper" else Q[3:].T
+        series = {"t": tr["t"], "tm": tr["t"][1:], "q": Q[0:3].T, "fingers": tips, "fN": tr["lamN"] / prob.h,
+                  "fT": tr["lamT"] / prob.h, "slip": tr["slip"], "names": tr["names"], "ref": prob.ref,
+                  "n_fingers": model.n_tips, "hand_q": Q[3:].T}
+        sim = rs.resimulate_ts(model, prob, sol.W, p, lam_ref) if params.resimulate else None
+    if sim is not None:
+        series["q_resim"] = sim.q_sim
+    return res, (sim.to_dict() if sim else {}), em, series
+
+
+def _penalty_claims(task, tr, model, prob) -> dict:
+    """Task-specific measurements: handover and rolling on e1 (i), lift (i'), gait (iii)."""
+    names, fn, tm = tr["names"], tr["fN"], tr["tm"]
+    act = fn > F_ON
+    out = {}
+    if task.startswith("disk_env"):
+        i0, i1, ie0, ie1 = names.index("H0"), names.index("H1"), names.index("e0"), names.index("e1")
+        t0 = tm[act[i0]] if act[i0].any() else np.array([np.inf])
+        t1 = tm[act[i1]] if act[i1].any() else np.array([np.inf])
+        out["first_contact"] = {"H0": float(t0.min()), "H1": float(t1.min())}
+        out["last_contact"] = {"H0": float(t0.max()) if np.isfinite(t0).all() else None,
+                               "H1": float(t1.max()) if np.isfinite(t1).all() else None}
+        out["handover"] = bool(np.isfinite(t0.min()) and np.isfinite(t1.min()) and t0.min() < t1.min() and t1.max() > t0.max())
+        # rolling on e1: while e1 carries the object (and e0 does not), no slip and theta follows -s/R
+        roll = act[ie1] & ~act[ie0]
+        out["e1_only_fraction"] = float(roll.mean())
+        out["e1_rolling_max_slip"] = float(np.abs(tr["slip"][ie1][roll]).max()) if roll.any() else None
+        Xb = tr["Xbar"]
+        if roll.sum() > 1:
+            ds = np.diff(Xb[0][roll]) / np.cos(np.radians(20))
+            dth = np.diff(Xb[2][roll])
+            out["e1_rolling_distance"] = float(np.abs(ds).sum())
+        out["env_share_of_support"] = float(fn[[ie0, ie1]].sum() / max(fn.sum(), 1e-12))
+        y0 = tr["X"][1, 0]
+        lifted = (~act[ie0]) & (~act[ie1]) & (Xb[1] > y0 + 0.01)
+        out["lifted_fraction"] = float(lifted.mean())
+        out["e1_impulse"] = float(fn[ie1].sum() * (tm[1] - tm[0]))
+    if task == "disk_three":
+        F = model.n_fingers
+        out["gait_switches"] = {names[i]: int(np.sum(np.diff(act[i].astype(int)) != 0)) for i in range(F)}
+        out["min_pair_force"] = float(min((fn[i] + fn[(i + 1) % F]).min() for i in range(F)))
+        out["final_rotation_deg"] = float(np.degrees(tr["X"][2, -1]))
+        out["max_finger_slip_in_contact"] = float(max(np.abs(tr["slip"][i][act[i]]).max() if act[i].any() else 0.0
+                                                      for i in range(F)))
+    return out
+
+
+def _ts_emergent(task, tr, model, lam_ref) -> dict:
+    names, lam, h = tr["names"], tr["lamN"], tr["h"]
+    act = lam > LAMBDA_ON_FRACTION * lam_ref
+    nt = model.n_tips
+    out = {"impulse": {n: float(lam[i].sum()) for i, n in enumerate(names)},
+           "contact_fraction": {n: float(act[i].mean()) for i, n in enumerate(names)},
+           "switches": {n: int(np.sum(np.diff(act[i].astype(int)) != 0)) for i, n in enumerate(names)}}
+    out["env_impulse_total"] = float(lam[nt:].sum())
+    out["finger_impulse_total"] = float(lam[:nt].sum())
+    out["edges_used"] = [n for i, n in enumerate(names[nt:], nt) if act[i].any()]
+    # sliding while in contact: distance slid at each contact (sum |slip| h over active steps)
+    out["slid_distance"] = {n: float(np.abs(tr["slip"][i][act[i]]).sum() * h) for i, n in enumerate(names)}
+    out["max_slip_in_contact"] = {n: float(np.abs(tr["slip"][i][act[i]]).max()) if act[i].any() else 0.0
+                                  for i, n in enumerate(names)}
+    out["final_rotation_deg"] = float(np.degrees(tr["Q"][2, -1]))
+    return out
+
+
+# ============================================================================ run
+def run(params: Params, out: Path | None = None, progress: bool = True) -> "Results":
+    """Solve every task of ``params.tasks`` (homotopy, IPOPT), re-simulate and measure."""
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    results = []
+    for task in params.tasks:
+        N = params.n_of(task)
+        if progress:
+            print(f"[A.7] {task}: N={N} ...", flush=True)
+        model, prob, opt, sol = solve_task(task, N, params)
+        res, sim, em, series = _analyse(task, model, prob, sol, params)
+        G = tk.GEOMETRY.get("disk_three" if task.startswith("disk_three") else
+                            "disk_env" if task.startswith("disk_env") else task)
+        size = dict(sol.size, blocks=[list(b) for b in prob.layout.blocks])
+        if tk.TASKS[task].model == "penalty":
+            size["u_blocks"] = {"a": 2 * model.n_fingers, "f_N": model.n_contacts, "sigma": model.n_contacts,
+                                "funnel_slack": model.n_contacts}
+        results.append(TaskResult(task, tk.TASKS[task], N, prob.h, size, sol.stats, sol.success,
+                                  opt.build_time, res, sim, em, series, G))
+        if progress:
+            print(f"[A.7] {task}: {sol.status} after {sol.iterations} iterations, {sol.solve_time:.1f} s; "
+                  f"n = {sol.size['n']}", flush=True)
+    r = Results(params, results)
+    if out is not None:
+        out = Path(out)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "contact_optimisation_records.json").write_text(json.dumps(to_jsonable(r.to_dict()), indent=1))
+    return r
+
+
+# ============================================================================ results
+@dataclass
+class Results:
+    params: Params
+    tasks: list[TaskResult]
+
+    def by_task(self, task: str) -> TaskResult:
+        for t in self.tasks:
+            if t.task == task:
+                return t
+        raise KeyError(f"task {task!r} was not run (ran: {[t.task for t in self.tasks]})")
+
+    def to_dict(self) -> dict:
+        return {"params": to_jsonable(self.params), "tasks": [to_jsonable(t.record()) for t in self.tasks]}
+
+    def comparisons(self) -> list[Comparison]:
+        rows = []
+        for t in self.tasks:
+            key = t.spec.paper_key
+            if key is None:
+                continue
+            pv = A7[key]
+            rows.append(Comparison(f"{t.task}: problem size n", pv["n"], t.size["n"],
+                                   note=f"ours at N={t.N}; {_count_note(t)}"))
+            rows.append(Comparison(f"{t.task}: intervals N", pv["N"], t.N))
+            rows.append(Comparison(f"{t.task}: time step h", pv["h"], round(t.h, 4)))
+            rows.append(Comparison(f"{t.task}: horizon T", pv["T"], t.spec.T))
+            rows.append(Comparison(f"{t.task}: model", pv["model"], t.spec.model))
+        return rows
+
+    def tables(self) -> dict[str, str]:
+        rows = []
+        for t in self.tasks:
+            rows.append([t.task, t.spec.model, t.N, f"{t.h * 1000:.0f}", t.size["n"],
+                         _paper_n(t), t.status, t.iterations, f"{t.solve_time:.1f}"])
+        solve = markdown_table(["task", "model", "N", "h [ms]", "n (ours)", "n (paper)", "IPOPT status",
+                                "iterations", "solve time [s]"], rows)
+        chk = []
+        for t in self.tasks:
+            r, s = t.residuals, t.resim
+            if t.spec.model == "penalty":
+                resid = f"eq6 {r['dynamics_eq6_max']:.1e}, eq7 {r['normal_force_eq7_max']:.1e} N, funnel excess {r['funnel_eq4_max_excess']:.1e} m/s"
+            else:
+                resid = (f"eq8 {r['dynamics_eq8_max']:.1e}, min(a,b) 9a {r['complementarity_9a_natural_max']:.1e}, "
+                         f"9b {r['complementarity_9b_natural_max']:.1e}, 9c {r['complementarity_9c_natural_max']:.1e}")
+            chk.append([t.task, resid, f"{s.get('drift_pos', float('nan')) * 1000:.2f}",
+                        f"{np.degrees(s.get('drift_angle', float('nan'))):.2f}", f"{s.get('step_residual', float('nan')):.1e}"])
+        resim = markdown_table(["task", "residuals of the optimised solution", "re-sim drift pos [mm]",
+                                "re-sim drift angle [deg]", "forward-step residual"], chk)
+        em = []
+        for t in self.tasks:
+            e = t.emergent
+            em.append([t.task, f"{e['env_impulse_total']:.3g}", f"{e['finger_impulse_total']:.3g}", _claim_text(t)])
+        emerg = markdown_table(["task", "environment impulse [N s]", "finger impulse [N s]", "measured behaviour"], em)
+        return {"comparison": comparison_table(self.comparisons()), "solves": solve, "checks": resim, "emergent": emerg}
+
+    def figures(self) -> dict:
+        from . import plots
+
+        figs = {}
+        for t in self.tasks:
+            figs[f"{t.task}"] = plots.task_figure(t)
+        return figs
+
+    def scenes(self) -> dict[str, str]:
+        from . import plots
+
+        return {f"{t.task}_animation": plots.animation_html(t, self.params.animation_frames) for t in self.tasks}
+
+    def checks(self, mode: str) -> dict[str, bool]:
+        c = {}
+        for t in self.tasks:
+            c[f"{t.task}: IPOPT converged ({t.status})"] = bool(t.success)
+            if t.spec.model == "penalty":
+                c[f"{t.task}: eq. 6 residual < 1e-6"] = t.residuals["dynamics_eq6_max"] < 1e-6
+                c[f"{t.task}: eq. 3 friction holds (|sigma| <= 1)"] = t.residuals["friction_eq3_max_ratio"] <= 1 + 1e-6
+                c[f"{t.task}: funnel excess < 1 cm/s"] = t.residuals["funnel_eq4_max_excess"] < 0.01
+            else:
+                c[f"{t.task}: eq. 8 residual < 1e-6"] = t.residuals["dynamics_eq8_max"] < 1e-6
+                c[f"{t.task}: complementarity min(a,b) < 0.05 (scaled, penalised 9a-c)"] = (
+                    t.residuals["complementarity_natural_max"] < 0.05)
+            if t.resim:
+                c[f"{t.task}: forward re-simulation steps solved"] = t.resim["step_residual"] < 1e-6
+            fin = t.series["q"][-1]
+            if t.task.startswith("disk_env"):
+                c[f"{t.task}: terminal x reached"] = abs(fin[0] - tk.GEOMETRY["disk_env"]["x_final"]) < 1e-6
+            if t.task.startswith("disk_three"):
+                c[f"{t.task}: rotated by 360 deg"] = abs(np.degrees(fin[2]) - 360) < 1e-3
+            if t.task == "capsule_gripper":
+                c[f"{t.task}: rotated by 180 deg"] = abs(np.degrees(fin[2]) + 90) < 1e-3
+        if mode == "paper":
+            for t in self.tasks:
+                e = t.emergent
+                if t.task == "disk_env":
+                    c["(i) environment carries the object (e0/e1 impulse > finger impulse)"] = e["env_impulse_total"] > e["finger_impulse_total"]
+                    c["(i) handover H0 -> H1 emerges"] = bool(e["handover"])
+                if t.task == "disk_env_lift":
+                    c["(i') object lifted off the edges for >= 10 % of T"] = e["lifted_fraction"] >= 0.1
+                if t.task == "capsule_gripper":
+                    c["(ii) environment edges other than the floor are used"] = len([x for x in e["edges_used"] if x != "P2P3"]) >= 1
+                if t.task == "disk_three":
+                    c["(iii) a gait emerges (every finger breaks contact at least once)"] = all(v >= 2 for v in e["gait_switches"].values())
+                if t.task == "disk_three_ts":
+                    c["(iii') sliding is used (slip in contact > 1 cm/s)"] = max(e["max_slip_in_contact"].values()) > 0.01
+        return c
+
+    def discussion(self) -> str:
+        lines = ["### Where we differ from the paper, and why", ""]
+        for t in self.tasks:
+            pn = _paper_n(t)
+            lines.append(f"- **{t.task}** ({t.spec.model}, N = {t.N}, h = {t.h * 1000:.0f} ms): n = {t.size['n']}"
+                         + (f" vs the paper's {pn} ({_count_note(t)})" if pn != "-" else "")
+                         + f"; IPOPT {t.status} after {t.iterations} iterations in {t.solve_time:.1f} s over "
+                         f"{len(t.stats)} homotopy stages. {_claim_text(t)}.")
+        lines += ["",
+                  "- The figures' geometry (edges, sizes, masses, limits, weights) is not in the text; ours is in "
+                  "`tasks.GEOMETRY`, fixed for all modes.",
+                  "- Linear solver: MUMPS (the paper used MA57 from HSL, unavailable here).",
+                  "- Penalty model: the tangential force is written f_T = mu sigma f_N with |sigma| <= 1 (eq. 3 exact) and "
+                  "the funnel (eq. 4-5) carries an elastic slack with an exact L1 penalty; the homotopy opens the funnel "
+                  "first and closes it to c3 = 5 mm/s. Both are reformulations for the interior point method, the model is eq. 2-7.",
+                  "- Time stepping: 9a-c are kept as a >= 0, b >= 0 and the products a b (scaled) are penalised in the "
+                  "cost with a weight rho raised 1 -> 10 -> 100 over the homotopy (a Scholtes bound a b <= eps is in the "
+                  "code but left inactive, eps = 1e3); IPOPT runs with the monotone barrier update. The residual "
+                  "min(a, b) is reported, not assumed zero.",
+                  "- Fast mode keeps T and reduces N, so h is 3-7x the paper's: the stiff spring is then less resolved "
+                  "and the behaviours may differ from the paper-mode solution."]
+        return "\n".join(lines)
+
+
+def _paper_n(t: TaskResult):
+    return A7[t.spec.paper_key]["n"].value if t.spec.paper_key else "-"
+
+
+def _count_note(t: TaskResult) -> str:
+    s = t.size
+    nw = s["n_total"] // t.N
+    blocks = " + ".join(f"{n} {b}" for b, n in s.get("blocks", []))
+    ub = s.get("u_blocks")
+    extra = f" (u = {' + '.join(f'{v} {k}' for k, v in ub.items())})" if ub else ""
+    return (f"{nw} per interval [{blocks}]{extra} x N = {s['n_total']}, minus {s['n_fixed']} fixed by the "
+            f"terminal conditions; x_0 is a parameter, not a variable")
+
+
+def _claim_text(t: TaskResult) -> str:
+    e = t.emergent
+    if t.task.startswith("disk_env"):
+        fc = e["first_contact"]
+        return (f"first contact H0 {fc['H0']:.2f} s, H1 {fc['H1']:.2f} s, handover {'yes' if e['handover'] else 'no'}, "
+                f"environment share of the normal force {e['env_share_of_support']:.0%}, lifted {e['lifted_fraction']:.0%} of T")
+    if t.task == "disk_three":
+        return (f"contact switches {e['gait_switches']}, min pair force {e['min_pair_force']:.2f} N, "
+                f"final rotation {e['final_rotation_deg']:.1f} deg")
+    if t.task == "capsule_gripper":
+        return (f"edges used {e['edges_used']}, environment impulse {e['env_impulse_total']:.3f} N s, "
+                f"final rotation {e['final_rotation_deg']:.1f} deg")
+    if t.task == "disk_three_ts":
+        ms = max(e["max_slip_in_contact"].values())
+        return f"max finger slip in contact {ms * 100:.1f} cm/s, slid {sum(e['slid_distance'].values()) * 100:.1f} cm in total"
+    return ""

@@ -1,0 +1,264 @@
+"""Independent forward re-simulation of optimised control sequences, residuals and emergent behaviour.
+
+The optimiser solves all N intervals at once (NLP 13). Here the controls alone are replayed and the
+same contact model is integrated forward *one step at a time* with a separate Newton solver
+(no IPOPT, no NLP), then the object's trajectory is compared with the optimised one:
+
+* penalty model: replayed finger accelerations a_k and friction utilisations sigma_k; the normal
+  forces are recomputed from eq. 7 at each midpoint, x_k+1 solved from eq. 6 by Newton;
+* time stepping: replayed hand velocities v_H,k+1; the object's (q, v) and the impulses
+  (lambda_N, lambda_T, gamma) of each step solved from eq. 8a-b with the complementarity of 9a-c
+  written as Fischer-Burmeister equations phi(a, b) = a + b - sqrt(a^2 + b^2) = 0 (a square system).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from .models import PenaltyModel, TimeSteppingModel, funnel_bound, normal_force
+from .transcription import MultiStageProblem
+
+
+def _newton(fun, jac, z0, tol=1e-10, max_iter=100):
+    """Damped Newton on a square system (backtracking on ||F||); returns (z, ||F||, iterations)."""
+    z = np.array(z0, float)
+    r = np.asarray(fun(z)).ravel()
+    nr = np.linalg.norm(r)
+    for it in range(max_iter):
+        if nr < tol:
+            return z, nr, it
+        J = np.asarray(jac(z))
+        try:
+            dz = np.linalg.solve(J, -r)
+        except np.linalg.LinAlgError:
+            dz = np.linalg.lstsq(J, -r, rcond=None)[0]
+        a = 1.0
+        while a > 1e-6:
+            zn = z + a * dz
+            rn = np.asarray(fun(zn)).ravel()
+            if np.all(np.isfinite(rn)) and np.linalg.norm(rn) < (1 - 1e-4 * a) * nr:
+                break
+            a *= 0.5
+        z, r, nr = zn, rn, np.linalg.norm(rn)
+    return z, nr, max_iter
+
+
+@dataclass
+class Resim:
+    t: np.ndarray  # (N+1,)
+    q_opt: np.ndarray  # (N+1, 3) optimised object pose
+    q_sim: np.ndarray  # (N+1, 3) re-simulated object pose
+    step_residual: float  # max Newton residual of the forward steps
+    drift_pos: float  # m, max |p_sim - p_opt|
+    drift_angle: float  # rad, max |theta_sim - theta_opt|
+    drift_pos_final: float  # m
+
+    def to_dict(self) -> dict:
+        return {"drift_pos": self.drift_pos, "drift_angle": self.drift_angle, "drift_pos_final": self.drift_pos_final,
+                "step_residual": self.step_residual}
+
+
+def _drift(t, q_opt, q_sim, res):
+    dp = np.linalg.norm(q_sim[:, :2] - q_opt[:, :2], axis=1)
+    return Resim(t, q_opt, q_sim, float(res), float(dp.max()), float(np.abs(q_sim[:, 2] - q_opt[:, 2]).max()), float(dp[-1]))
+
+
+# ------------------------------------------------------------------------------------ penalty
+def penalty_trajectories(model: PenaltyModel, prob: MultiStageProblem, W: np.ndarray, p: np.ndarray) -> dict:
+    """Unpack the optimised stages into time series (states, forces, gaps, slips) in physical units."""
+    lay, nx = prob.layout, model.nx
+    X = np.c_[prob.w_init[-nx:], W[lay.slice("x")]]  # (nx, N+1)
+    Xb, U = W[lay.slice("xbar")], W[lay.slice("u")]
+    xs = ca.SX.sym("x", nx)
+    cs = model.contacts(xs)
+    geo = ca.Function("geo", [xs], [ca.vertcat(*[c[0] for c in cs]), ca.vertcat(*[c[4] for c in cs])])
+    G, S = geo.map(prob.N)(Xb)
+    G, S = np.array(G), np.array(S)
+    mu = p[6]
+    F = model.n_fingers
+    nc = model.n_contacts
+    a, fn, sig = U[: 2 * F], U[2 * F : 2 * F + nc], U[2 * F + nc : 2 * F + 2 * nc]
+    slack = U[2 * F + 2 * nc :]
+    bnd = np.array(ca.Function("b", [xs], [ca.vertcat(*[funnel_bound(c[0], p[3], p[4], p[5]) for c in cs])]).map(prob.N)(Xb))
+    fn_model = np.array(ca.Function("fn", [xs], [ca.vertcat(*[normal_force(c[0], p[0], p[1], p[2]) for c in cs])]).map(prob.N)(Xb))
+    t = np.arange(prob.N + 1) * prob.h
+    return {"t": t, "tm": t[:-1] + prob.h / 2, "X": X, "Xbar": Xb, "a": a, "fN": fn, "fT": mu * sig * fn, "sigma": sig,
+            "gap": G, "slip": S, "funnel": bnd, "slack": slack, "fN_model": fn_model, "names": model.contact_names()}
+
+
+def penalty_residuals(model, prob, W, p) -> dict:
+    """Constraint residuals of the optimised solution in physical units (eq. 3, 4-5, 6, 7)."""
+    tr = penalty_trajectories(model, prob, W, p)
+    nx = model.nx
+    xs, us, x1 = ca.SX.sym("x", nx), ca.SX.sym("u", model.nu), ca.SX.sym("x1", nx)
+    xb = 0.5 * (xs + x1)
+    dyn = ca.Function("d", [xs, us, x1], [x1 - xs - prob.h * model.dynamics(xb, us, p[6])]).map(prob.N)
+    r6 = np.array(dyn(tr["X"][:, :-1], W[prob.layout.slice("u")], tr["X"][:, 1:]))
+    funnel_excess = np.abs(tr["slip"]) - tr["funnel"]
+    return {
+        "dynamics_eq6_max": float(np.abs(r6).max()),
+        "normal_force_eq7_max": float(np.abs(tr["fN"] - tr["fN_model"]).max()),
+        "friction_eq3_max_ratio": float(np.max(np.abs(tr["sigma"]))),
+        "funnel_eq4_max_excess": float(max(funnel_excess.max(), 0.0)),  # m/s beyond the funnel (elastic slack)
+    }
+
+
+def resimulate_penalty(model: PenaltyModel, prob: MultiStageProblem, W: np.ndarray, p: np.ndarray) -> Resim:
+    nx, nu, F, nc = model.nx, model.nu, model.n_fingers, model.n_contacts
+    h = prob.h
+    x0s, x1s, us = ca.SX.sym("x0", nx), ca.SX.sym("x1", nx), ca.SX.sym("u", nu)
+    xb = 0.5 * (x0s + x1s)
+    # eq. 7: the normal forces follow the state at the midpoint (not replayed)
+    fn = ca.vertcat(*[normal_force(c[0], p[0], p[1], p[2]) for c in model.contacts(xb)])
+    u_eff = ca.vertcat(us[: 2 * F], fn, us[2 * F + nc :])
+    r = x1s - x0s - h * model.dynamics(xb, u_eff, p[6])
+    R = ca.Function("R", [x1s, x0s, us], [r])
+    J = ca.Function("J", [x1s, x0s, us], [ca.jacobian(r, x1s)])
+    U = W[prob.layout.slice("u")]
+    X = np.c_[prob.w_init[-nx:], W[prob.layout.slice("x")]]
+    xk = X[:, 0].copy()
+    sim = [xk.copy()]
+    worst = 0.0
+    for k in range(prob.N):
+        uk = U[:, k]
+        z, nr, _ = _newton(lambda z: R(z, xk, uk), lambda z: J(z, xk, uk), xk)
+        worst = max(worst, nr)
+        xk = z
+        sim.append(xk.copy())
+    sim = np.array(sim)
+    t = np.arange(prob.N + 1) * h
+    return _drift(t, X[:3].T, sim[:, :3], worst)
+
+
+# ------------------------------------------------------------------------------------ time stepping
+def ts_trajectories(model: TimeSteppingModel, prob: MultiStageProblem, W: np.ndarray, p: np.ndarray) -> dict:
+    lay, nq, c = prob.layout, model.nq, model.n_contacts
+    Q = np.c_[prob.w_init[lay.slice("q")], W[lay.slice("q")]]
+    V = np.c_[prob.w_init[lay.slice("v")], W[lay.slice("v")]]
+    qs, vs = ca.SX.sym("q", nq), ca.SX.sym("v", nq)
+    cs = model.contacts(qs, vs)
+    geo = ca.Function("geo", [qs, vs], [ca.vertcat(*[x[0] for x in cs]), ca.vertcat(*[x[4] for x in cs])]).map(prob.N)
+    G, S = geo(Q[:, 1:], V[:, 1:])
+    t = np.arange(prob.N + 1) * prob.h
+    lam_t = W[lay.slice("lam_t")]
+    return {"t": t, "Q": Q, "V": V, "lamN": W[lay.slice("lam_n")], "lamT": lam_t[0::2] - lam_t[1::2],
+            "lamT_raw": lam_t, "gamma": W[lay.slice("gam")], "gap": np.array(G), "slip": np.array(S),
+            "names": model.contact_names(), "h": prob.h}
+
+
+def _ts_pairs_function(model: TimeSteppingModel, h: float, mu: float):
+    nq, c = model.nq, model.n_contacts
+    qk, vk, q1, v1 = (ca.SX.sym(n, nq) for n in ("qk", "vk", "q1", "v1"))
+    ln, lt, gm = ca.SX.sym("ln", c), ca.SX.sym("lt", 2 * c), ca.SX.sym("gm", c)
+    eq8, pairs = model.step_residuals(qk, vk, q1, v1, ln, lt, gm, h, mu)
+    A = ca.vertcat(*[a for _, a, _ in pairs])
+    B = ca.vertcat(*[b for _, _, b in pairs])
+    return (qk, vk, q1, v1, ln, lt, gm), eq8, A, B
+
+
+def ts_residuals(model, prob, W, p, lam_ref: float, L_ref=0.01, v_ref=0.1) -> dict:
+    """Residuals of eq. 8 and the natural complementarity residual max |min(a, b)| of 9a-c (scaled)."""
+    (qk, vk, q1, v1, ln, lt, gm), eq8, A, B = _ts_pairs_function(model, prob.h, p[0])
+    f = ca.Function("f", [qk, vk, q1, v1, ln, lt, gm], [eq8, A, B]).map(prob.N)
+    tr = ts_trajectories(model, prob, W, p)
+    lay = prob.layout
+    E, Am, Bm = (np.array(x) for x in f(tr["Q"][:, :-1], tr["V"][:, :-1], tr["Q"][:, 1:], tr["V"][:, 1:],
+                                         W[lay.slice("lam_n")], W[lay.slice("lam_t")], W[lay.slice("gam")]))
+    c = model.n_contacts
+    kinds = []
+    for i in range(c):
+        kinds += ["9a", "9b", "9b", "9c"]
+    sa = np.array([{"9a": lam_ref, "9b": lam_ref, "9c": v_ref}[k] for k in kinds])[:, None]
+    sb = np.array([{"9a": L_ref, "9b": v_ref, "9c": lam_ref}[k] for k in kinds])[:, None]
+    nat = np.abs(np.minimum(Am / sa, Bm / sb))
+    prod = (Am / sa) * (Bm / sb)
+    out = {"dynamics_eq8_max": float(np.abs(E).max()), "complementarity_natural_max": float(nat.max()),
+           "complementarity_product_max": float(prod.max())}
+    for kind in ("9a", "9b", "9c"):
+        rows = [i for i, k in enumerate(kinds) if k == kind]
+        out[f"complementarity_{kind}_natural_max"] = float(nat[rows].max())
+    out["gap_min"] = float(np.min(Bm[[i for i, k in enumerate(kinds) if k == "9a"]]))
+    return out
+
+
+def resimulate_ts(model: TimeSteppingModel, prob: MultiStageProblem, W: np.ndarray, p: np.ndarray, lam_ref: float,
+                  L_ref=0.01, v_ref=0.1, delta=1e-10) -> Resim:
+    """Forward time stepping with the hand velocities replayed (Fischer-Burmeister Newton per step)."""
+    nq, c, h = model.nq, model.n_contacts, prob.h
+    (qk, vk, q1, v1, ln, lt, gm), eq8, A, B = _ts_pairs_function(model, h, p[0])
+    kinds = []
+    for i in range(c):
+        kinds += ["9a", "9b", "9b", "9c"]
+    sa = ca.DM([{"9a": lam_ref, "9b": lam_ref, "9c": v_ref}[k] for k in kinds])
+    sb = ca.DM([{"9a": L_ref, "9b": v_ref, "9c": lam_ref}[k] for k in kinds])
+    a, b = A / sa, B / sb
+    fb = a + b - ca.sqrt(a**2 + b**2 + delta)
+    # unknowns z = [q_O, v_O, lambda_N, lambda_T, gamma] (scaled impulses); hand q, v are given
+    z = ca.SX.sym("z", 6 + 4 * c)
+    qo, vo = z[0:3], z[3:6]
+    zl = z[6:]
+    subs_in = [q1[0:3], v1[0:3], ln, lt, gm]
+    subs_out = [qo, vo, zl[0:c] * lam_ref, zl[c : 3 * c] * lam_ref, zl[3 * c :] * v_ref]
+    eq8[3:6] = eq8[3:6] / lam_ref  # scale the momentum rows
+    Rz = ca.vertcat(eq8[0:3], eq8[3:6], fb)
+    Rz = ca.substitute([Rz], subs_in, subs_out)[0]
+    Jz = ca.jacobian(Rz, z)
+    R = ca.Function("R", [z, qk, vk, q1[3:], v1[3:]], [Rz])
+    # the hand rows of q1 are inputs: substitute q1 = [qo; qh1], v1 = [vo; vh1]
+    qh1, vh1 = ca.SX.sym("qh1", nq - 3), ca.SX.sym("vh1", nq - 3)
+    Rz2 = ca.substitute([Rz], [q1[3:], v1[3:]], [qh1, vh1])[0]
+    Jz2 = ca.substitute([Jz], [q1[3:], v1[3:]], [qh1, vh1])[0]
+    R = ca.Function("R", [z, qk, vk, qh1, vh1], [Rz2])
+    J = ca.Function("J", [z, qk, vk, qh1, vh1], [Jz2])
+    tr = ts_trajectories(model, prob, W, p)
+    Q, V = tr["Q"], tr["V"]
+    q, v = Q[:, 0].copy(), V[:, 0].copy()
+    sim = [q[:3].copy()]
+    worst = 0.0
+    lay = prob.layout
+    for k in range(prob.N):
+        qh, vh = Q[3:, k + 1], V[3:, k + 1]  # replayed hand (8a for the hand holds with these)
+        z0 = np.r_[Q[:3, k + 1], V[:3, k + 1], W[lay.slice("lam_n"), k] / lam_ref, W[lay.slice("lam_t"), k] / lam_ref,
+                   W[lay.slice("gam"), k] / v_ref]
+        z0[:3] = q[:3] + h * V[:3, k + 1]  # start from the re-simulated state, not the optimised one
+        sol, nr, _ = _newton(lambda zz: R(zz, q, v, qh, vh), lambda zz: J(zz, q, v, qh, vh), z0)
+        worst = max(worst, nr)
+        q = np.r_[sol[0:3], qh]
+        v = np.r_[sol[3:6], vh]
+        sim.append(q[:3].copy())
+    return _drift(tr["t"], Q[:3].T, np.array(sim), worst)
+
+
+# ------------------------------------------------------------------------------------ emergent behaviour
+def contact_intervals(active: np.ndarray, t: np.ndarray) -> list[tuple[float, float]]:
+    """[start, end) times of the runs where ``active`` is True."""
+    out, start = [], None
+    for i, a in enumerate(active):
+        if a and start is None:
+            start = t[i]
+        if not a and start is not None:
+            out.append((float(start), float(t[i])))
+            start = None
+    if start is not None:
+        out.append((float(start), float(t[-1])))
+    return out
+
+
+def emergent_penalty(tr: dict, f_on: float, n_fingers: int) -> dict:
+    """Environment use, handover and gait, measured from the force time series."""
+    names, fn, tm = tr["names"], tr["fN"], tr["tm"]
+    h = tm[1] - tm[0]
+    act = fn > f_on
+    out = {"f_on": f_on, "impulse": {n: float(fn[i].sum() * h) for i, n in enumerate(names)},
+           "contact_fraction": {n: float(act[i].mean()) for i, n in enumerate(names)},
+           "intervals": {n: contact_intervals(act[i], tm) for i, n in enumerate(names)},
+           "switches": {n: int(np.sum(np.diff(act[i].astype(int)) != 0)) for i, n in enumerate(names)}}
+    env = names[n_fingers:]
+    out["env_impulse_total"] = float(sum(out["impulse"][e] for e in env))
+    out["finger_impulse_total"] = float(sum(out["impulse"][n] for n in names[:n_fingers]))
+    # slip while in contact (the no-sliding claim), per contact
+    out["max_slip_in_contact"] = {n: float(np.abs(tr["slip"][i][act[i]]).max()) if act[i].any() else 0.0
+                                  for i, n in enumerate(names)}
+    return out

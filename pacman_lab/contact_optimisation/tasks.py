@@ -1,0 +1,409 @@
+"""The planar tasks of A.7 Sec. VI, with ALL chosen geometry, masses, limits and weights in one place.
+
+The paper states: T, N, h, mu_s, the model used, the object/hand types, the rotation to achieve and
+the qualitative constraints (workspace limits, terminal conditions, the pairwise two-finger contact
+inequalities of Sec. IV-A, a box on the object centre). The figures' geometry is not in the text:
+the values in ``GEOMETRY`` below are our choices, made so that each task is the one described,
+and they are fixed (never tuned per run or per mode).
+
+Tasks:
+  * ``disk_env``        (i)  disk, two independent fingers H0/H1, V-groove of edges e0/e1, penalty model;
+  * ``disk_env_lift``   (i') the same without workspace limits and with e1's force penalised;
+  * ``capsule_gripper`` (ii) capsule, symmetric two-jaw gripper, six-edge polygon, time stepping;
+  * ``disk_three``      (iii) disk, three fingers with workspace boxes, in-hand rotation, penalty model;
+  * ``disk_three_ts``   (iii') the same task with the time-stepping model (sliding allowed).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import casadi as ca
+import numpy as np
+
+from .models import (Capsule, Disk, Edge, Finger, PenaltyModel, PenaltyParams, TimeSteppingModel,
+                     edge_from_points, independent_fingers, normal_force, parallel_gripper)
+from .transcription import Layout, MultiStageProblem
+
+G0 = 9.81
+
+# ============================================================================ ALL chosen values
+_S20, _C20 = np.sin(np.radians(20)), np.cos(np.radians(20))
+
+GEOMETRY: dict = {
+    # --- task (i): V-groove e0 (rising to the left) / e1 (rising to the right), 20 deg slopes
+    "disk_env": {
+        "disk": {"radius": 0.05, "mass": 0.2},  # m, kg
+        "edges": {"e0": {"point": (0.0, 0.0), "normal": (_S20, _C20)},
+                  "e1": {"point": (0.0, 0.0), "normal": (-_S20, _C20)}},
+        "finger_radius": 0.01,  # m
+        "finger_start": {"H0": (-0.16, 0.16), "H1": (0.22, 0.24)},  # m, away from the object
+        "workspace_x": {"H0": (-0.30, 0.10), "H1": (0.12, 0.50)},  # m, horizontal limits (Fig. 3)
+        "workspace_y": (-0.05, 0.40),  # m
+        "x_final": 0.30,  # m, object centre x at T (y left free: set by the contact with e1)
+        "v_max": 0.6,  # m/s finger speed bound
+        "a_max": 4.0,  # m/s^2 finger acceleration bound
+        "f_max": 30.0,  # N contact force bound
+        "weights": {"x_ref": 2.0e2, "f": 1e-2, "df": 1e-1, "a": 1e-2, "e1_force": 0.0},
+    },
+    # --- task (ii): hexagon P1..P6 listed counter-clockwise, floor P2P3, wall P3P4
+    "capsule_gripper": {
+        "capsule": {"half_length": 0.04, "radius": 0.02, "mass": 0.1},
+        "polygon": {"P1": (-0.20, 0.12), "P2": (-0.12, 0.0), "P3": (0.12, 0.0), "P4": (0.20, 0.12),
+                    "P5": (0.12, 0.30), "P6": (-0.12, 0.30)},
+        "tip_radius": 0.008,
+        "object_start": (0.0, 0.06, np.pi / 2),  # standing on P2P3 (gap 0)
+        "object_final": (0.0, 0.06, -np.pi / 2),
+        "hand_start": (0.0, 0.18, 0.0, 0.10),  # x, y, phi, w (jaw opening)
+        "hand_v_max": (0.5, 0.5, 4.0, 0.4),
+        "hand_a_max": (6.0, 6.0, 40.0, 4.0),
+        "w_range": (0.0, 0.16),
+        "mu": 0.6,
+        "weights": {"q_ref": 5.0, "lam_fingers": 1.0, "lam_env": 1e-2, "v_hand": 1e-3, "dv_hand": 1e-2},
+    },
+    # --- task (iii): three fingers at 90/210/330 deg, boxes around their home positions
+    "disk_three": {
+        "disk": {"radius": 0.05, "mass": 0.1},
+        "gravity": (0.0, 0.0),  # horizontal plane (in-hand rotation, Fig. 7)
+        "finger_radius": 0.01,
+        "finger_angles_deg": (90.0, 210.0, 330.0),
+        "grasp_force": 1.0,  # N, initial force-closure squeeze per finger
+        "workspace_half": 0.035,  # m, half side of each finger's workspace box
+        "centre_box": 0.005,  # m, half side of the box on the object centre
+        "eps_pair": 0.3,  # N, f_N^i + f_N^j >= eps (Sec. IV-A)
+        "v_max": 0.6,
+        "a_max": 8.0,
+        "f_max": 20.0,
+        "weights": {"th_ref": 2.0e1, "f": 1e-2, "df": 1e-1, "a": 1e-3},
+    },
+}
+
+PENALTY_HOMOTOPY = [  # Sec. IV-C: open funnel first, then tightened to the calibrated model
+    PenaltyParams(c1=100.0, c2=-0.02, c3=10.0),
+    PenaltyParams(c1=200.0, c2=-0.015, c3=0.2),
+    PenaltyParams(c1=400.0, c2=-0.01, c3=0.03),
+    PenaltyParams(),  # final funnel: c3 = 5 mm/s
+]
+FUNNEL_PENALTY = [0.0, 1.0, 10.0, 100.0]  # exact-penalty weight of the funnel slack per homotopy stage
+# time stepping, 9a-c: (eps, rho) per homotopy stage: relaxation a b <= eps and penalty rho * sum(a b)
+TS_HOMOTOPY = [(1e3, 1.0), (1e3, 10.0), (1e3, 100.0)]
+
+
+@dataclass(frozen=True)
+class TaskSpec:
+    key: str
+    title: str
+    model: str  # "penalty" | "time-stepping"
+    T: float  # s
+    N_paper: int
+    paper_key: str | None  # key into pacman_lab.core.paper_values.A7
+
+
+TASKS = {
+    "disk_env": TaskSpec("disk_env", "(i) disk, two fingers, environment edges", "penalty", 8.0, 180, "task1"),
+    "disk_env_lift": TaskSpec("disk_env_lift", "(i') no workspace limits, e1 force penalised", "penalty", 8.0, 180, None),
+    "capsule_gripper": TaskSpec("capsule_gripper", "(ii) capsule, underactuated gripper, hexagon", "time-stepping", 5.0, 160, "task2"),
+    "disk_three": TaskSpec("disk_three", "(iii) in-hand rotation, three fingers", "penalty", 6.0, 200, "task3"),
+    "disk_three_ts": TaskSpec("disk_three_ts", "(iii') in-hand rotation, time stepping (sliding)", "time-stepping", 6.0, 200, None),
+}
+
+
+def smoothstep(s):
+    """Third-order polynomial 3 s^2 - 2 s^3 (the "smooth (third-order) suggested" trajectory)."""
+    s = np.clip(s, 0.0, 1.0)
+    return 3 * s**2 - 2 * s**3
+
+
+def pp_vector(pp: PenaltyParams, mu: float) -> np.ndarray:
+    return np.array([pp.f_n0, pp.f_hat, pp.g_hat, pp.c1, pp.c2, pp.c3, mu])
+
+
+def spring_gap(f, pp: PenaltyParams) -> float:
+    """Inverse of eq. 2: the gap at which the spring gives force f."""
+    return pp.g_hat * np.log(f / pp.f_n0) / np.log(pp.f_hat / pp.f_n0)
+
+
+# ============================================================================ penalty tasks
+def _penalty_problem(name: str, model: PenaltyModel, N: int, T: float, mu: float, x0: np.ndarray,
+                     ref: np.ndarray, ref_w: np.ndarray, weights: dict, force_w: np.ndarray,
+                     x_lb: np.ndarray, x_ub: np.ndarray, u_lb: np.ndarray, u_ub: np.ndarray,
+                     terminal: dict[int, float], pairs: list[tuple[int, int]], eps_pair: float,
+                     F_ref: float, meta: dict) -> MultiStageProblem:
+    """NLP (13) for the penalty model: stage column w_k = [x_bar_k, u_k, x_k+1] (eq. 6-7)."""
+    nx, nu, nc, F = model.nx, model.nu, model.n_contacts, model.n_fingers
+    h = T / N
+    layout = Layout([("xbar", nx), ("u", nu), ("x", nx)])
+
+    def stage(wp, w, r, p):
+        xk, uprev = wp[nx + nu :], wp[nx : nx + nu]
+        xbar, u, x1 = w[:nx], w[nx : nx + nu], w[nx + nu :]
+        eq, ineq = model.interval_constraints(xk, xbar, u, x1, h, p)
+        extra = [model.finger_env_gaps(x1)]
+        _, fn, ft = model.forces(u, p[6])
+        for i, j in pairs:
+            extra.append(fn[i] + fn[j] - eps_pair)
+        g = ca.vertcat(eq, ineq, *extra)
+        a, fn_prev, ft_prev = model.forces(uprev, p[6])
+        fw = ca.DM(force_w)
+        l = weights["f"] * ca.sumsqr(fw * ca.vertcat(fn, ft) / F_ref)
+        l += weights["df"] * ca.sumsqr(fw * ca.vertcat(fn - fn_prev, ft - ft_prev) / F_ref)
+        l += weights["a"] * ca.sumsqr(model.split_u(u)[0])
+        l += ca.sumsqr(ca.DM(ref_w) * (x1[0:3] - r))
+        l += weights.get("e1_force", 0.0) * ca.sumsqr(fn[-1] / F_ref)
+        l += p[7] * ca.sum1(model.funnel_slack(u)) / 0.01  # exact penalty of the funnel slack (per cm/s)
+        return g, h * l
+
+    n_eq, n_in = 2 * nx + nc, 2 * nc
+    n_extra = F * len(model.edges) + len(pairs)
+    lbg = np.r_[np.zeros(n_eq), np.zeros(n_in + n_extra)]
+    ubg = np.r_[np.zeros(n_eq), np.full(n_in + n_extra, np.inf)]
+    xs = np.r_[0.05, 0.05, 1.0, 0.1, 0.1, 1.0, np.full(2 * F, 0.05), np.full(2 * F, 0.1)]
+    us = np.r_[np.ones(2 * F), np.full(nc, F_ref), np.ones(nc), np.full(nc, 0.1)]
+    w_scale = np.r_[xs, us, xs]
+    gs_eq = np.r_[xs, xs, np.full(nc, F_ref)]
+    g_scale = np.r_[gs_eq, np.full(2 * nc, 0.1), np.full(n_extra, 0.05 if n_extra else 1)]
+    if pairs:
+        g_scale[-len(pairs):] = F_ref
+    lbw = np.tile(np.r_[x_lb, u_lb, x_lb][:, None], (1, N))
+    ubw = np.tile(np.r_[x_ub, u_ub, x_ub][:, None], (1, N))
+    for i, v in terminal.items():
+        lbw[nx + nu + i, -1] = ubw[nx + nu + i, -1] = v
+    # initial guess: x_0 mapped to all stages ("crudely", Sec. IV-C), contact forces from eq. 2 there
+    pp = PENALTY_HOMOTOPY[0]
+    guess = np.zeros((layout.size, N))
+    xsym = ca.SX.sym("x", nx)
+    fn_expr = ca.vertcat(*[normal_force(c[0], pp.f_n0, pp.f_hat, pp.g_hat) for c in model.contacts(xsym)])
+    fn_fun = ca.Function("fn", [xsym], [fn_expr])
+    for k in range(N):
+        xg = x0.copy()  # the paper's crude guess: x_0 mapped to every stage (Sec. IV-C)
+        fng = np.minimum(np.array(fn_fun(xg)).ravel(), u_ub[2 * F : 2 * F + nc])
+        ug = np.r_[np.zeros(2 * F), fng, np.zeros(nc), np.zeros(nc)]
+        guess[:, k] = np.r_[xg, ug, xg]
+    w_init = np.r_[x0, np.r_[np.zeros(2 * F), np.array(fn_fun(x0)).ravel(), np.zeros(2 * nc)], x0]
+    return MultiStageProblem(
+        name=name, N=N, h=h, layout=layout, nx=nx, stage=stage, lbg=lbg, ubg=ubg, lbw=lbw, ubw=ubw,
+        w_init=w_init, ref=ref, p_names=["f_N0", "f_hat", "g_hat", "c1", "c2", "c3", "mu", "rho_funnel"],
+        homotopy=[np.r_[pp_vector(p, mu), r] for p, r in zip(PENALTY_HOMOTOPY, FUNNEL_PENALTY)], w_scale=w_scale, g_scale=g_scale,
+        guess=guess, meta=meta)
+
+
+def build_disk_env(N: int, lift_variant: bool = False) -> tuple[PenaltyModel, MultiStageProblem]:
+    """Task (i) (and its variant (i') when ``lift_variant``): Fig. 3-4."""
+    G = GEOMETRY["disk_env"]
+    spec = TASKS["disk_env_lift" if lift_variant else "disk_env"]
+    disk = Disk(**G["disk"])
+    edges = [Edge(k, v["point"], v["normal"]) for k, v in G["edges"].items()]
+    fingers = [Finger("H0", G["finger_radius"]), Finger("H1", G["finger_radius"])]
+    model = PenaltyModel(disk, fingers, edges, (0.0, -G0))
+    mu = 2.0
+    # initial static equilibrium in the groove with the final spring calibration
+    weight = disk.mass * G0
+    f_eq = weight / (2 * _C20)
+    g_eq = spring_gap(f_eq, PENALTY_HOMOTOPY[-1])
+    y0 = (disk.radius + g_eq) / _C20
+    x0 = np.r_[0.0, y0, 0.0, 0, 0, 0, *G["finger_start"]["H0"], *G["finger_start"]["H1"], np.zeros(4)]
+    nx, nu, nc = model.nx, model.nu, model.n_contacts
+    t = np.arange(1, N + 1) * spec.T / N
+    ref = np.zeros((3, N))
+    ref[0] = G["x_final"] * smoothstep(t / spec.T)
+    w = dict(G["weights"])
+    ref_w = np.array([np.sqrt(w["x_ref"]), 0.0, 0.0])  # low-weight suggested x trajectory only
+    wx = G["workspace_x"]
+    big = 10.0
+    x_lb = np.r_[-big, -big, -big, -big, -big, -big, -big, G["workspace_y"][0], -big, G["workspace_y"][0], np.full(4, -G["v_max"])]
+    x_ub = np.r_[big, big, big, big, big, big, big, G["workspace_y"][1], big, G["workspace_y"][1], np.full(4, G["v_max"])]
+    if not lift_variant:
+        x_lb[6], x_ub[6] = wx["H0"]
+        x_lb[8], x_ub[8] = wx["H1"]
+    u_lb = np.r_[np.full(4, -G["a_max"]), np.full(nc, -np.inf), np.full(nc, -1.0), np.zeros(nc)]  # f_N >= 0 by eq. 2 itself
+    u_ub = np.r_[np.full(4, G["a_max"]), np.full(nc, G["f_max"]), np.full(nc, 1.0), np.full(nc, np.inf)]
+    force_w = np.r_[1.0, 1.0, 0.1, 0.1, 1.0, 1.0, 0.1, 0.1]  # fingers' forces cost more than the environment's
+    if lift_variant:
+        w["e1_force"] = 5.0
+    # terminal: centre x, zero velocity; orientation free (and y, set by the contact with e1)
+    terminal = {0: G["x_final"], 3: 0.0, 4: 0.0, 5: 0.0}
+    # guess of the object height along the suggested path: resting in the groove / on e1
+    ref[1] = (disk.radius + g_eq) / _C20 + np.abs(ref[0]) * _S20 / _C20
+    ref_w = np.r_[ref_w[0], 0.0, 0.0]
+    prob = _penalty_problem(spec.key, model, N, spec.T, mu, x0, ref, ref_w, w, force_w, x_lb, x_ub, u_lb, u_ub,
+                            terminal, [], 0.0, weight, {"spec": spec, "x0": x0, "guess_y_from_ref": True})
+    return model, prob
+
+
+def build_disk_three(N: int) -> tuple[PenaltyModel, MultiStageProblem]:
+    """Task (iii), penalty model: Fig. 7-8."""
+    G = GEOMETRY["disk_three"]
+    spec = TASKS["disk_three"]
+    disk = Disk(**G["disk"])
+    fingers = [Finger(f"H{i}", G["finger_radius"]) for i in range(3)]
+    model = PenaltyModel(disk, fingers, [], G["gravity"])
+    mu = 1.5
+    home, x0f = _three_finger_home(G, PENALTY_HOMOTOPY[-1])
+    x0 = np.r_[0, 0, 0, 0, 0, 0, x0f, np.zeros(6)]
+    t = np.arange(1, N + 1) * spec.T / N
+    ref = np.zeros((3, N))
+    ref[2] = 2 * np.pi * smoothstep(t / spec.T)
+    ref_w = np.array([0.0, 0.0, np.sqrt(G["weights"]["th_ref"])])
+    b, hw, big = G["centre_box"], G["workspace_half"], 10.0
+    x_lb = np.r_[-b, -b, -big, -big, -big, -big, (home - hw), np.full(6, -G["v_max"])]
+    x_ub = np.r_[b, b, big, big, big, big, (home + hw), np.full(6, G["v_max"])]
+    nc = 3
+    u_lb = np.r_[np.full(6, -G["a_max"]), np.full(nc, -np.inf), np.full(nc, -1.0), np.zeros(nc)]  # f_N >= 0 by eq. 2
+    u_ub = np.r_[np.full(6, G["a_max"]), np.full(nc, G["f_max"]), np.full(nc, 1.0), np.full(nc, np.inf)]
+    terminal = {2: 2 * np.pi, 3: 0.0, 4: 0.0, 5: 0.0}
+    pairs = [(0, 1), (1, 2), (2, 0)]
+    # the gait's many make/break events stall the adaptive barrier update; monotone converges
+    prob = _penalty_problem(spec.key, model, N, spec.T, mu, x0, ref, ref_w, G["weights"], np.ones(6), x_lb, x_ub,
+                            u_lb, u_ub, terminal, pairs, G["eps_pair"], 1.0,
+                            {"spec": spec, "x0": x0, "ipopt": {"ipopt.mu_strategy": "monotone"}})
+    return model, prob
+
+
+def _three_finger_home(G, pp):
+    """Finger home positions (box centres) and the initial squeezing positions (force closure)."""
+    R, r = G["disk"]["radius"], G["finger_radius"]
+    ang = np.radians(G["finger_angles_deg"])
+    dirs = np.c_[np.cos(ang), np.sin(ang)]
+    g0 = spring_gap(G["grasp_force"], pp)
+    home = (dirs * (R + r)).ravel()
+    start = (dirs * (R + r + g0)).ravel()
+    return home, start
+
+
+# ============================================================================ time-stepping tasks
+def _ts_problem(name: str, model: TimeSteppingModel, N: int, T: float, mu: float, q0, v0, q_ref: np.ndarray,
+                ref_w: np.ndarray, weights: dict, q_lb, q_ub, vh_max, ah_max, terminal: dict[int, float],
+                lam_ref: float, meta: dict) -> MultiStageProblem:
+    """NLP (13) for the time-stepping model: w_k = [lambda_N, lambda_T, gamma, q_k+1, v_k+1] (eq. 8-9).
+
+    Complementarity (9a-c) is relaxed a la Scholtes: a >= 0, b >= 0, (a/a_s)(b/b_s) <= eps, with eps a
+    homotopy parameter driven to 1e-3; the products are also penalised in the cost (weight rho).
+    """
+    c, nq = model.n_contacts, model.nq
+    h = T / N
+    layout = Layout([("lam_n", c), ("lam_t", 2 * c), ("gam", c), ("q", nq), ("v", nq)])
+    L_ref, v_ref = 0.01, 0.1
+    nt = model.n_tips
+
+    def stage(wp, w, r, p):
+        mu_p, eps, rho = p[0], p[1], p[2]
+        d = layout.split(w)
+        dp = layout.split(wp)
+        qk, vk = dp["q"], dp["v"]
+        eq8, pairs = model.step_residuals(qk, vk, d["q"], d["v"], d["lam_n"], d["lam_t"], d["gam"], h, mu_p)
+        scale = {"9a": (lam_ref, L_ref), "9b": (lam_ref, v_ref), "9c": (v_ref, lam_ref)}
+        bs, prods = [], []
+        for kind, a, b in pairs:
+            sa, sb = scale[kind]
+            bs.append(b / sb)
+            prods.append((a / sa) * (b / sb))
+        bs, prods = ca.vertcat(*bs), ca.vertcat(*prods)
+        dv_h = (d["v"][3:] - vk[3:]) / h
+        g = ca.vertcat(eq8, bs, prods - eps, dv_h, model.tip_env_gaps(d["q"]))
+        lam_f = ca.vertcat(d["lam_n"][:nt], d["lam_t"][: 2 * nt]) / lam_ref
+        lam_e = ca.vertcat(d["lam_n"][nt:], d["lam_t"][2 * nt :]) / lam_ref
+        l = weights["lam_fingers"] * ca.sumsqr(lam_f) + weights["lam_env"] * ca.sumsqr(lam_e)
+        l += weights["v_hand"] * ca.sumsqr(d["v"][3:]) + weights["dv_hand"] * ca.sumsqr(dv_h) * h**2
+        l += ca.sumsqr(ca.DM(ref_w) * (d["q"][0:3] - r))
+        l += rho * ca.sum1(prods)
+        return g, h * l
+
+    npair = 4 * c
+    n_tipenv = nt * len(model.edges)
+    nh = model.hand.nq
+    lbg = np.r_[np.zeros(nq + 3), np.zeros(npair), np.full(npair, -np.inf), -np.asarray(ah_max), np.zeros(n_tipenv)]
+    ubg = np.r_[np.zeros(nq + 3), np.full(npair, np.inf), np.zeros(npair), np.asarray(ah_max), np.full(n_tipenv, np.inf)]
+    qs = np.r_[0.05, 0.05, 1.0, np.full(nh, 0.05)]
+    vs = np.r_[0.1, 0.1, 1.0, np.full(nh, 0.1)]
+    w_scale = np.r_[np.full(c, lam_ref), np.full(2 * c, lam_ref), np.full(c, v_ref), qs, vs]
+    g_scale = np.r_[qs * h * 10, np.full(3, lam_ref), np.ones(npair), np.ones(npair), np.asarray(ah_max), np.full(n_tipenv, 0.05)]
+    big = 10.0
+    lbw = np.tile(np.r_[np.zeros(4 * c), q_lb, -big, -big, -big, -np.asarray(vh_max)][:, None], (1, N))
+    ubw = np.tile(np.r_[np.full(4 * c, 50 * lam_ref), q_ub, big, big, big, np.asarray(vh_max)][:, None], (1, N))
+    for i, v in terminal.items():
+        lbw[4 * c + i, -1] = ubw[4 * c + i, -1] = v
+    guess = np.zeros((layout.size, N))
+    for k in range(N):
+        qg = np.array(q0, float).copy()
+        qg[0:3] = np.where(ref_w > 0, q_ref[:, k], qg[0:3])
+        if "hand_guess" in meta:
+            qg[3:] = meta["hand_guess"][k]
+        guess[:, k] = np.r_[np.full(c, 0.1 * lam_ref), np.full(2 * c, 0.1 * lam_ref), np.full(c, 0.1 * v_ref), qg, v0]
+    w_init = np.r_[np.zeros(4 * c), q0, v0]
+    return MultiStageProblem(
+        name=name, N=N, h=h, layout=layout, nx=2 * nq, stage=stage, lbg=lbg, ubg=ubg, lbw=lbw, ubw=ubw,
+        w_init=w_init, ref=q_ref, p_names=["mu", "eps", "rho"],
+        homotopy=[np.array([mu, e, r]) for e, r in TS_HOMOTOPY], w_scale=w_scale, g_scale=g_scale,
+        guess=guess, meta={**meta, "lam_ref": lam_ref, "L_ref": L_ref, "v_ref": v_ref,
+                           # the adaptive barrier update stalls on the degenerate complementarity tail
+                           "ipopt": {"ipopt.mu_strategy": "monotone"}})
+
+
+def build_capsule_gripper(N: int) -> tuple[TimeSteppingModel, MultiStageProblem]:
+    """Task (ii): Fig. 5-6."""
+    G = GEOMETRY["capsule_gripper"]
+    spec = TASKS["capsule_gripper"]
+    cap = Capsule(**G["capsule"])
+    P = G["polygon"]
+    names = list(P)
+    edges = [edge_from_points(f"P{a[1:]}P{b[1:]}", P[a], P[b]) for a, b in zip(names, names[1:] + names[:1])]
+    model = TimeSteppingModel(cap, parallel_gripper(G["tip_radius"]), edges, (0.0, -G0))
+    q0 = np.r_[G["object_start"], G["hand_start"]]
+    v0 = np.zeros(model.nq)
+    t = np.arange(1, N + 1) * spec.T / N
+    qref = np.zeros((3, N))
+    qref[0], qref[1] = G["object_start"][0], G["object_start"][1]
+    qref[2] = G["object_start"][2] + (G["object_final"][2] - G["object_start"][2]) * smoothstep(t / spec.T)
+    ref_w = np.array([0.0, 0.0, np.sqrt(G["weights"]["q_ref"])])
+    big = 10.0
+    q_lb = np.r_[-big, -big, -big, -0.3, -0.1, -2 * np.pi, G["w_range"][0]]
+    q_ub = np.r_[big, big, big, 0.3, 0.5, 2 * np.pi, G["w_range"][1]]
+    terminal = {i: v for i, v in enumerate(G["object_final"])}
+    terminal.update({model.nq + i: 0.0 for i in range(3)})
+    lam_ref = cap.mass * G0 * spec.T / N
+    # rough guess of the hand: jaws closed on the capsule's sides, rotating with the suggested q_O
+    hand_guess = np.c_[qref[0], qref[1], qref[2] + np.pi / 2, np.full(N, 2 * (cap.radius + G["tip_radius"]))]
+    prob = _ts_problem(spec.key, model, N, spec.T, G["mu"], q0, v0, qref, ref_w, G["weights"], q_lb, q_ub,
+                       G["hand_v_max"], G["hand_a_max"], terminal, lam_ref, {"spec": spec, "q0": q0, "hand_guess": hand_guess})
+    return model, prob
+
+
+def build_disk_three_ts(N: int) -> tuple[TimeSteppingModel, MultiStageProblem]:
+    """Task (iii'), the in-hand rotation with the time-stepping model (sliding allowed)."""
+    G = GEOMETRY["disk_three"]
+    spec = TASKS["disk_three_ts"]
+    disk = Disk(**G["disk"])
+    model = TimeSteppingModel(disk, independent_fingers(3, G["finger_radius"]), [], G["gravity"])
+    home, _ = _three_finger_home(G, PENALTY_HOMOTOPY[-1])
+    q0 = np.r_[0.0, 0.0, 0.0, home]  # fingers touching (gap 0)
+    v0 = np.zeros(model.nq)
+    t = np.arange(1, N + 1) * spec.T / N
+    qref = np.zeros((3, N))
+    qref[2] = 2 * np.pi * smoothstep(t / spec.T)
+    ref_w = np.array([0.0, 0.0, np.sqrt(G["weights"]["th_ref"])])
+    b, hw = G["centre_box"], G["workspace_half"]
+    q_lb = np.r_[-b, -b, -10.0, home - hw]
+    q_ub = np.r_[b, b, 10.0, home + hw]
+    terminal = {2: 2 * np.pi, model.nq: 0.0, model.nq + 1: 0.0, model.nq + 2: 0.0}
+    lam_ref = 1.0 * spec.T / N  # 1 N impulse scale
+    w = {"q_ref": G["weights"]["th_ref"], "lam_fingers": 1e-1, "lam_env": 0.0, "v_hand": 1e-3, "dv_hand": 1e-3}
+    prob = _ts_problem(spec.key, model, N, spec.T, 1.5, q0, v0, qref, ref_w, w, q_lb, q_ub,
+                       np.full(6, G["v_max"]), np.full(6, G["a_max"]), terminal, lam_ref, {"spec": spec, "q0": q0})
+    return model, prob
+
+
+BUILDERS = {
+    "disk_env": lambda N: build_disk_env(N, False),
+    "disk_env_lift": lambda N: build_disk_env(N, True),
+    "capsule_gripper": build_capsule_gripper,
+    "disk_three": build_disk_three,
+    "disk_three_ts": build_disk_three_ts,
+}
+
+
+def build(task: str, N: int):
+    """(model, MultiStageProblem) of ``task`` with N intervals over the task's fixed horizon T."""
+    if task not in BUILDERS:
+        raise KeyError(f"unknown task {task!r}: choose one of {', '.join(BUILDERS)}")
+    if N < 2:
+        raise ValueError(f"N must be >= 2 intervals, got {N}")
+    return BUILDERS[task](N)

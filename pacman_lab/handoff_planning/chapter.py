@@ -1,0 +1,455 @@
+"""Chapter 1.2.6 (A.6): database, semantic graph, Dijkstra, conversions and execution.
+
+``run(params)`` does, in the paper's order:
+
+1. the example database of Fig. 4 (SQLite file), its graph (Fig. 5), two Dijkstra plans that
+   show the captions of Fig. 7 (table avoided) and Fig. 8 (table used), each verified step by
+   step against an independent uniform-cost search, and random databases against an
+   independent breadth-first search;
+2. the experiment database (Sec. VI-B): cylinder grasps from the A.1 trial harness,
+   transitions from hand/hand and hand/table collision checks;
+3. Experiments 1 and 2 (Sec. VI-B): Cartesian-to-semantic conversion of the start and goal
+   poses, Dijkstra with IK-driven re-planning, exchange poses, OMPL RRT-Connect trajectories,
+   and SAPIEN execution with the object carried by contact only; the outcome is measured;
+4. beyond the paper: quality-aware arc costs and the execution monitor (a drop or slip is
+   detected and the plan is recomputed from the observed object pose).
+"""
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from pacman_lab.core.paper_values import A6
+from pacman_lab.core.report import Comparison
+
+from . import builders, conversion, database, graph, planner
+from . import reference_search as rs
+from .graph import ArcCosts, State
+
+FIG7 = (State(builders.TABLE, 3, 3), State(builders.TABLE, 3, 1))  # upright, right -> left workspace
+FIG8 = (State(builders.TABLE, 2, 3), State(builders.TABLE, 2, 1))  # lying, right -> left workspace
+
+# Sec. VI-B: start in the right arm's workspace, goal in the left arm's "with a similar orientation"
+EXPERIMENTS = {
+    "exp1": {"kind": "bottom", "start": (-0.85, 0.33, 45.0), "goal": (-0.85, -0.33, 45.0),
+             "paper": "A.6 Sec. VI-B, Fig. 12 (standing cylinder)"},
+    "exp2": {"kind": "side", "start": (-0.85, 0.33, 45.0), "goal": (-0.85, -0.33, 45.0),
+             "paper": "A.6 Sec. VI-B, Fig. 13 (cylinder lying on its side)"},
+}
+
+
+@dataclass(frozen=True)
+class Params:
+    """Every knob of the chapter (units in comments)."""
+
+    seed: int = 0
+    type1_weight: float = 1.0  # arc weight, same grasp / adjacent workspaces (original planner)
+    type2_weight: float = 2.0  # arc weight, grasp transition (original planner)
+    random_databases: int = 200  # random databases checked against BFS
+    random_queries: int = 10  # start/target pairs per random database
+    azimuths_deg: tuple[float, ...] = (90.0, 270.0, 0.0, 180.0)  # hand grasp candidates about the axis
+    plan_experiments: tuple[str, ...] = ("exp1", "exp2")
+    execute_experiments: tuple[str, ...] = ("exp1", "exp2")  # run in SAPIEN
+    ompl_time_limit: float = 10.0  # s per RRT-Connect query
+    exec_dt: float = 1.0 / 250.0  # s
+    joint_speed: float = 0.8  # rad/s along planned paths
+    quality_weight: float = 2.0  # extra cost (1 - Q) on entering a grasp (beyond the paper)
+    monitor_replan: bool = True  # re-plan from the observed pose after a detected drop
+    record_animation: bool = True
+
+    @classmethod
+    def paper(cls) -> "Params":
+        """Sec. IV-A weights 1/2; Sec. VI-B experiments 1 and 2, both executed."""
+        return cls()
+
+    @classmethod
+    def fast(cls) -> "Params":
+        """Same code path; fewer random databases, two grasp azimuths, faster arm motions."""
+        return cls(random_databases=25, azimuths_deg=(90.0, 270.0), ompl_time_limit=5.0, joint_speed=1.2)
+
+
+def resting(kind: str, x: float, y: float, yaw_deg: float, table_z: float) -> np.ndarray:
+    """Object pose resting on the table in a table grasp ``kind`` at (x, y), yawed about z."""
+    yaw = np.deg2rad(yaw_deg)
+    T_tab = builders.frame([np.cos(yaw), np.sin(yaw), 0.0], [0, 0, 1.0], [x, y, table_z])
+    return T_tab @ np.linalg.inv(builders.table_grasp_pose(kind))
+
+
+@dataclass
+class Results:
+    params: dict
+    fig4: dict = field(default_factory=dict)
+    random_check: dict = field(default_factory=dict)
+    experiment_db: dict = field(default_factory=dict)
+    experiments: dict = field(default_factory=dict)
+    quality: dict = field(default_factory=dict)
+    timings: dict = field(default_factory=dict)
+    _figs: dict = field(default_factory=dict, repr=False)
+    _scenes: dict = field(default_factory=dict, repr=False)
+    _snap4: object = field(default=None, repr=False)
+    _snapx: object = field(default=None, repr=False)
+
+    # ------------------------------------------------------------------ interface
+    def to_dict(self) -> dict:
+        return _clean({"params": self.params, "fig4": self.fig4, "random_check": self.random_check,
+                       "experiment_db": self.experiment_db, "experiments": self.experiments, "quality": self.quality,
+                       "timings": self.timings})
+
+    def comparisons(self) -> list[Comparison]:
+        f4 = self.fig4
+        rows = [
+            Comparison("type-1 arc weight", A6["arc_weights"]["type1"], self.params["type1_weight"]),
+            Comparison("type-2 arc weight", A6["arc_weights"]["type2"], self.params["type2_weight"]),
+            Comparison("Fig. 4 graph: states / arcs", "21 states (Fig. 5)", f"{f4['nodes']} / {f4['arcs']}"),
+            Comparison("Fig. 7: table avoided", "yes (caption)",
+                       f"{'yes' if not f4['fig7']['uses_table'] else 'no'}: cost {f4['fig7']['cost']:g} vs "
+                       f"{f4['fig7']['best_via_table']:g} through the table", ref="A.6 Fig. 7"),
+            Comparison("Fig. 8: table used as the shortest", "yes (caption)",
+                       f"{'yes' if f4['fig8']['uses_table'] else 'no'}: cost {f4['fig8']['cost']:g} vs "
+                       f"{f4['fig8']['best_avoiding_table']:g} avoiding it", ref="A.6 Fig. 8"),
+            Comparison("hand-to-hand exchange height", A6["exchange_height"]["hand_to_hand"],
+                       conversion.EXCHANGE_Z_HANDOFF, note="above the table top"),
+        ]
+        for name, paper_key in (("exp1", "experiment1"), ("exp2", "experiment2")):
+            e = self.experiments.get(name)
+            if not e:
+                continue
+            ours = "; ".join(e.get("behaviour", [])) or e.get("error", "not planned")
+            rows.append(Comparison(f"{name}: behaviour", "; ".join(A6[paper_key].value), ours, ref=A6[paper_key].ref))
+            ex = e.get("execution")
+            if ex:
+                rows.append(Comparison(f"{name}: final object error", "task achieved (videos)",
+                                       f"{100 * ex['position_error_m']:.1f} cm, {ex['angle_error_deg']:.0f} deg "
+                                       f"({'success' if ex['success'] else 'failed'})",
+                                       note="tolerance 2 cm / 10 deg", ref=A6[paper_key].ref))
+        return rows
+
+    def tables(self) -> dict[str, str]:
+        from pacman_lab.core.tables import markdown_table
+
+        out = {}
+        rows = []
+        for name, e in self.experiments.items():
+            rows.append([name, " -> ".join(e.get("plan_names", [])) or "-", e.get("replans", "-"),
+                         f"{e.get('convert_time_s', float('nan')):.1f}", f"{e.get('script_time_s', float('nan')):.1f}",
+                         (f"{100 * e['execution']['position_error_m']:.1f} cm / {e['execution']['angle_error_deg']:.0f} deg"
+                          if e.get("execution") else "-")])
+        out["experiments"] = markdown_table(["experiment", "plan", "IK re-plans", "IK s", "OMPL s", "final error"], rows)
+        out["fig4_plans"] = markdown_table(
+            ["figure", "start", "target", "plan", "cost", "independent check"],
+            [[k, self.fig4[k]["start"], self.fig4[k]["target"], " -> ".join(self.fig4[k]["states"]), self.fig4[k]["cost"],
+              "verified" if not self.fig4[k]["problems"] else "; ".join(self.fig4[k]["problems"])] for k in ("fig7", "fig8")])
+        return out
+
+    def figures(self) -> dict:
+        return dict(self._figs)
+
+    def scenes(self) -> dict[str, str]:
+        return dict(self._scenes)
+
+    def checks(self, mode: str) -> dict[str, bool]:
+        f4 = self.fig4
+        c = {
+            "fig4 graph has 21 states": f4["nodes"] == 21,
+            "fig7 plan verified step by step": not f4["fig7"]["problems"],
+            "fig8 plan verified step by step": not f4["fig8"]["problems"],
+            "fig7 avoids the table": not f4["fig7"]["uses_table"] and f4["fig7"]["best_via_table"] > f4["fig7"]["cost"],
+            "fig8 uses the table as the shortest": f4["fig8"]["uses_table"] and f4["fig8"]["best_avoiding_table"] > f4["fig8"]["cost"],
+            "random databases match BFS": self.random_check["mismatches"] == 0 and self.random_check["queries"] > 0,
+            "validation errors raised": all(self.fig4["validation"].values()),
+            "quality costs avoid the poor grasp": self.quality.get("avoided", False),
+        }
+        for name in self.params["plan_experiments"]:
+            e = self.experiments.get(name, {})
+            c[f"{name}: IK-feasible plan found"] = bool(e.get("plan_names"))
+        for name in self.params["execute_experiments"]:
+            ex = self.experiments.get(name, {}).get("execution")
+            c[f"{name}: executed in SAPIEN, outcome measured"] = bool(ex) and np.isfinite(ex["position_error_m"])
+        if mode == "paper":
+            c["exp2 uses the table as temporary support (Sec. VI-B)"] = self.experiments.get("exp2", {}).get("uses_table", False)
+            for name in self.params["execute_experiments"]:
+                ex = self.experiments.get(name, {}).get("execution") or {}
+                c[f"{name}: cylinder within 2 cm and 10 deg of the target"] = bool(ex.get("success"))
+        return c
+
+    def discussion(self) -> str:
+        f4, lines = self.fig4, []
+        lines.append(
+            f"**Fig. 4-8.** The Fig. 4 database gives {f4['nodes']} states and {f4['arcs']} arcs. Moving an upright "
+            f"cylinder from the right to the left workspace costs {f4['fig7']['cost']:g} without the table and "
+            f"{f4['fig7']['best_via_table']:g} through it, so Dijkstra avoids it (Fig. 7); moving a lying cylinder "
+            f"costs {f4['fig8']['cost']:g} through the table and {f4['fig8']['best_avoiding_table']:g} without it "
+            f"(Fig. 8), because Fig. 4 lists no transition between the two side grasps. Both plans were replayed "
+            f"against an independent uniform-cost search, and {self.random_check['queries']} queries on "
+            f"{self.random_check['databases']} random databases matched a breadth-first search "
+            f"({self.random_check['mismatches']} mismatches).")
+        d = self.experiment_db
+        if d:
+            n_stable = sum(1 for s in d["synthesis"] if s["status"] == "stable")
+            lines.append(
+                f"**Experiment database.** {d['grasps']} grasps, {d['transitions']} transitions "
+                f"({d['hand_hand_kept']} hand-hand and {d['hand_table_kept']} hand-table pairs kept of "
+                f"{d['pairs_checked']} checked). The A.1 trial harness held the cylinder in {n_stable} of "
+                f"{len(d['synthesis'])} simulated trials; "
+                + ("the grasps are the geometric candidates, with the trial's verdict as their quality (not the "
+                   "paper's simulated synthesis, which kept only stable grasps)." if n_stable < len(d["synthesis"])
+                   else "all candidates held."))
+        for name, e in self.experiments.items():
+            if "error" in e:
+                lines.append(f"**{name}.** Not planned: {e['error']}")
+                continue
+            s = (f"**{name}.** Plan: {' -> '.join(e['plan_names'])} ({e['replans']} IK re-plans). "
+                 f"{'The table is used as temporary support' if e['uses_table'] else 'No intermediate table'}.")
+            if name == "exp1" and e["uses_table"]:
+                s += (" The paper performed an aerial handoff here (right top grasp, left bottom grasp). In our "
+                      "database, as in Fig. 4 (g6 has no transition to g3), a bottom grasp cannot put the cylinder "
+                      "down upright, so the planner goes through the table instead.")
+            ex = e.get("execution")
+            if ex:
+                s += (f" In SAPIEN the cylinder ended {100 * ex['position_error_m']:.1f} cm and "
+                      f"{ex['angle_error_deg']:.0f} deg from the target after {ex['segments_done']} of "
+                      f"{ex['segments_total']} segments ({'success' if ex['success'] else 'failure'}).")
+                if ex["monitor_events"]:
+                    ev = ex["monitor_events"][0]
+                    s += (f" The monitor saw the object {100 * ev['deviation_m']:.0f} cm off the expected pose after "
+                          f"segment {ev['segment']} ({ev['kind']}).")
+                    rp = e.get("replan_from_observed")
+                    if rp:
+                        s += f" Re-planning from the observed pose: {rp}."
+            lines.append(s)
+        lines.append(
+            "**Differences.** Our table is centred in front of the robot (the MODEL-FACTS table centre leaves the "
+            "original Left workspace off the table); the workspaces are narrowed to where both arms are dexterous. "
+            "Object size and mass are ours (the paper gives none). Physical carrying depends on the SoftHand "
+            "grasps holding the cylinder; where they do not, the execution fails and this is reported, not hidden.")
+        return "\n\n".join(lines)
+
+
+# ------------------------------------------------------------------------------------------
+def _fig4_part(out: Path | None, costs: ArcCosts, res: Results, tmpdir: Path) -> None:
+    path = builders.build_fig4(tmpdir / "fig4.sqlite")
+    snap = database.load(path)
+    res._snap4 = snap
+    G = graph.build_graph(snap, costs)
+    f4 = {"nodes": G.number_of_nodes(), "arcs": G.number_of_edges(), "db_counts": database.Database.open(path).counts()}
+    for key, (s, t) in (("fig7", FIG7), ("fig8", FIG8)):
+        p = planner.plan(G, s, t)
+        d0 = rs.uniform_cost(snap, s, costs)
+        via = min([c + rs.uniform_cost(snap, x, costs).get(t, np.inf) for x, c in d0.items()
+                   if x.e == builders.TABLE and x not in (s, t)] or [np.inf])
+        H = G.copy()
+        H.remove_nodes_from([x for x in G if x.e == builders.TABLE and x not in (s, t)])
+        try:
+            avoid = planner.plan(H, s, t).cost
+        except planner.NoPathError:
+            avoid = float("inf")
+        f4[key] = {"start": str(s), "target": str(t), "states": [str(x) for x in p.states], "cost": p.cost,
+                   "uses_table": p.uses_intermediate(builders.TABLE), "best_via_table": float(via),
+                   "best_avoiding_table": float(avoid), "problems": rs.check_plan_stepwise(snap, p.states, p.cost, costs),
+                   "_plan": p}
+    # validation: the three error classes of the issue
+    v = {}
+    db = database.Database()
+    db.add_object(1, "cylinder")
+    db.add_end_effector(1, "Table", False)
+    for label, fn in (("unknown id", lambda: db.add_grasp(database.Grasp(1, 1, 9, "x", (builders.pose_vec(np.eye(4)),), (), builders.pose_vec(np.eye(4))))),
+                      ("missing grasp in transition", lambda: db.add_transition(1, 2)),
+                      ("unknown workspace", lambda: db.add_reachability(1, [7]))):
+        try:
+            fn()
+            v[label] = False
+        except database.DatabaseError:
+            v[label] = True
+    db.close()
+    f4["validation"] = v
+    res.fig4 = f4
+
+
+def _random_part(params: Params, costs: ArcCosts, res: Results) -> None:
+    rng = np.random.default_rng(params.seed)
+    q = mism = 0
+    t0 = time.perf_counter()
+    for _ in range(params.random_databases):
+        snap = builders.random_snapshot(rng, n_workspaces=int(rng.integers(2, 7)), n_end_effectors=int(rng.integers(2, 5)))
+        G = graph.build_graph(snap, costs)
+        nodes = sorted(G.nodes)
+        for _ in range(params.random_queries):
+            s, t = (nodes[i] for i in rng.integers(0, len(nodes), 2))
+            ref = rs.bfs_cost(snap, s, t, costs)
+            try:
+                got = planner.plan(G, s, t).cost
+            except planner.NoPathError:
+                got = None
+            q += 1
+            mism += int(got != ref)
+    res.random_check = {"databases": params.random_databases, "queries": q, "mismatches": mism,
+                        "time_s": time.perf_counter() - t0}
+
+
+def _quality_part(res: Results) -> None:
+    """Beyond the paper: a poor-quality table top grasp (g1) is avoided in the Fig. 8 tie."""
+    import dataclasses
+
+    snap = res._snap4
+    db = dataclasses.replace(snap, grasps=dict(snap.grasps))
+    db.grasps[1] = dataclasses.replace(db.grasps[1], quality=0.1)
+    costs = ArcCosts(quality=2.0)
+    p = planner.plan(graph.build_graph(db, costs), *FIG8)
+    res.quality = {"plan": [str(s) for s in p.states], "cost": p.cost,
+                   "avoided": all(s.g != 1 for s in p.states[1:-1]) and not rs.check_plan_stepwise(db, p.states, p.cost, costs)}
+
+
+def _behaviour(db, plan_states) -> list[str]:
+    out = []
+    for st in conversion.simplify(plan_states):
+        a, b = db.grasps[st.src.g], db.grasps[st.dst.g]
+        if st.kind == "move":
+            out.append(f"{db.end_effectors[st.src.e].name} carries to {db.workspaces[st.dst.w].name}")
+        else:
+            out.append(f"{b.name} takes it from {a.name} in {db.workspaces[st.dst.w].name}")
+    return out
+
+
+def run(params: Params, out: Path | None = None, progress: bool = True) -> Results:
+    import tempfile
+
+    from . import execution, experiment_db
+    from .robot import VitoPlanner
+
+    t_all = time.perf_counter()
+    res = Results(params=asdict(params))
+    costs = ArcCosts(params.type1_weight, params.type2_weight)
+    log = print if progress else (lambda *a, **k: None)
+    with tempfile.TemporaryDirectory() as td:
+        tmp = Path(out) if out is not None else Path(td)
+        tmp.mkdir(parents=True, exist_ok=True)
+        t = time.perf_counter()
+        _fig4_part(out, costs, res, tmp)
+        _random_part(params, costs, res)
+        _quality_part(res)
+        res.timings["fig4_and_random_s"] = time.perf_counter() - t
+        log(f"[A.6] Fig. 4-8 done; random databases: {res.random_check['mismatches']} mismatches "
+            f"in {res.random_check['queries']} queries")
+
+        # experiment database
+        t = time.perf_counter()
+        dbp = experiment_db.ExperimentDBParams(azimuths=tuple(np.deg2rad(a) for a in params.azimuths_deg))
+        db_path, rep = experiment_db.build_experiment_db(tmp / "experiment.sqlite", dbp, progress=progress)
+        snap = database.load(db_path)
+        res._snapx = snap
+        res.experiment_db = {"grasps": len(snap.grasps), "transitions": len(snap.transitions),
+                             **{k: v for k, v in rep.items() if k != "rejected"}, "rejected": [list(r) for r in rep["rejected"]]}
+        res.timings["experiment_db_s"] = time.perf_counter() - t
+        log(f"[A.6] experiment database: {len(snap.grasps)} grasps, {len(snap.transitions)} transitions")
+
+        robot = VitoPlanner(seed=params.seed)
+        G = graph.build_graph(snap, costs)
+        for name in params.plan_experiments:
+            spec = EXPERIMENTS[name]
+            e: dict = {}
+            res.experiments[name] = e
+            T_s = resting(spec["kind"], *spec["start"], robot.table_z)
+            T_g = resting(spec["kind"], *spec["goal"], robot.table_z)
+            try:
+                s, g = conversion.cartesian_to_semantic(snap, T_s), conversion.cartesian_to_semantic(snap, T_g)
+                t = time.perf_counter()
+                cp = conversion.plan_and_convert(G, snap, robot, s, g, T_s, T_g, seed=params.seed)
+            except (conversion.ConversionError, planner.NoPathError) as err:
+                e["error"] = str(err)
+                log(f"[A.6] {name}: {err}")
+                continue
+            e.update({"start": str(s), "goal": str(g), "convert_time_s": time.perf_counter() - t,
+                      "plan_states": [list(x) for x in cp.plan.states],
+                      "plan_names": [f"{snap.grasps[x.g].name}/{snap.workspaces[x.w].name}" for x in cp.plan.states],
+                      "cost": cp.plan.cost, "replans": cp.plan.replans,
+                      "removed_arcs": [[str(a), str(b)] for a, b in cp.plan.removed_arcs],
+                      "uses_table": cp.plan.uses_intermediate(builders.TABLE),
+                      "behaviour": _behaviour(snap, cp.plan.states),
+                      "exchanges": [ex.to_dict() for ex in cp.exchanges], "_cp": cp})
+            log(f"[A.6] {name}: {' -> '.join(e['plan_names'])} ({cp.plan.replans} re-plans, {e['convert_time_s']:.1f} s)")
+            if name not in params.execute_experiments:
+                continue
+            t = time.perf_counter()
+            try:
+                script = execution.build_script(snap, robot, cp, time_limit=params.ompl_time_limit, seed=params.seed)
+            except execution.MotionPlanningError as err:
+                e["script_error"] = str(err)
+                log(f"[A.6] {name}: {err}")
+                continue
+            e["script_time_s"] = time.perf_counter() - t
+            e["segments"] = [sg.to_dict() for sg in script.segments]
+            log(f"[A.6] {name}: {len(script.segments)} segments from RRT-Connect in {e['script_time_s']:.1f} s")
+            xp = execution.ExecParams(dt=params.exec_dt, joint_speed=params.joint_speed)
+            r = execution.execute(script, robot, xp, record=params.record_animation)
+            e["execution"] = r.to_dict()
+            e["_track"] = r.object_track
+            if r.html:
+                res._scenes[name] = r.html
+            log(f"[A.6] {name}: object {100 * r.position_error:.1f} cm / {np.rad2deg(r.angle_error):.0f} deg from target "
+                f"({'success' if r.success else 'failure'}), {r.sim_time:.0f} s simulated in {r.wall_time:.0f} s")
+            if r.monitor_events and params.monitor_replan:
+                T_obs = np.asarray(r.monitor_events[0]["observed"], float)
+                try:
+                    s2 = conversion.cartesian_to_semantic(snap, T_obs)
+                    p2 = conversion.plan_and_convert(G, snap, robot, s2, g, T_obs, T_g, seed=params.seed)
+                    e["replan_from_observed"] = f"{s2} -> " + " -> ".join(
+                        f"{snap.grasps[x.g].name}/{snap.workspaces[x.w].name}" for x in p2.plan.states[1:])
+                except (conversion.ConversionError, planner.NoPathError) as err:
+                    e["replan_from_observed"] = f"no plan from the observed pose ({err})"
+                log(f"[A.6] {name}: monitor re-plan: {e['replan_from_observed']}")
+    res.timings["total_s"] = time.perf_counter() - t_all
+    _make_figures(res)
+    if out is not None:
+        Path(out, "handoff_results.json").write_text(json.dumps(res.to_dict(), indent=1, default=str))
+    return res
+
+
+def _clean(d):
+    if isinstance(d, dict):
+        return {k: _clean(v) for k, v in d.items() if not str(k).startswith("_")}
+    if isinstance(d, (list, tuple)):
+        return [_clean(v) for v in d]
+    return d
+
+
+def _make_figures(res: Results) -> None:
+    import matplotlib.pyplot as plt
+
+    snap = res._snap4
+    G = graph.build_graph(snap)
+    fig, ax = plt.subplots(figsize=(9, 6))
+    graph.draw_graph(G, snap, ax=ax, title="Fig. 5: graph of the Fig. 4 database")
+    res._figs["fig5_graph"] = fig
+    for key, cap in (("fig7", "Fig. 7: Dijkstra, the table avoided"), ("fig8", "Fig. 8: Dijkstra, the table used")):
+        p = res.fig4[key]["_plan"]
+        fig, ax = plt.subplots(figsize=(9, 6))
+        graph.draw_graph(G, snap, ax=ax, path=p.states, endpoints=(p.states[0], p.states[-1]), title=cap)
+        res._figs[f"{key}_plan"] = fig
+    if res._snapx is not None:
+        Gx = graph.build_graph(res._snapx)
+        for name, e in res.experiments.items():
+            if "_cp" not in e:
+                continue
+            p = e["_cp"].plan
+            fig, ax = plt.subplots(figsize=(11, 8))
+            graph.draw_graph(Gx, res._snapx, ax=ax, path=p.states, endpoints=(p.states[0], p.states[-1]),
+                             title=f"{name}: semantic plan on the experiment database")
+            res._figs[f"{name}_plan"] = fig
+            tr = e.get("_track")
+            if tr:
+                a = np.array(tr)
+                fig, ax = plt.subplots(figsize=(6, 3.5))
+                for k, lab in ((1, "x"), (2, "y"), (3, "z")):
+                    ax.plot(a[:, 0], a[:, k], label=lab)
+                T_g = e["_cp"].T_goal
+                for k, c in ((0, "C0"), (1, "C1"), (2, "C2")):
+                    ax.axhline(T_g[k, 3], color=c, ls=":", lw=0.8)
+                ax.set_xlabel("simulated time (s)")
+                ax.set_ylabel("object position (m)")
+                ax.set_title(f"{name}: cylinder in SAPIEN (dotted: target)")
+                ax.legend()
+                res._figs[f"{name}_object_track"] = fig

@@ -1,0 +1,333 @@
+"""Cartesian <-> semantic conversions (A.6 Sec. IV-B and IV-D).
+
+Cartesian-to-semantic (Sec. IV-B): the workspace whose polygon contains the object's x-y
+position; the non-movable end-effectors reaching it; the grasp of those whose stored object
+pose matches the observed one *up to translations and rotations about the end-effector's
+normal* (for the table: the world z axis). Two object poses differ only by such a motion iff
+they see the normal ``n`` in the same direction in the object frame, so the test compares
+``R_obs^T n`` with the grasp's ``R_g^T n`` (and, for an object with a symmetry axis ``a``,
+only the angle of the normal to ``a``).
+
+Semantic-to-Cartesian (Sec. IV-D): (1) the plan is simplified (a run of type-1 arcs
+``S(e,g,w_1) ... S(e,g,w_n)`` becomes one move to ``w_n``); (2) every grasp transition gets an
+object pose: the given initial/target poses where the object has not moved, else an exchange
+pose at the centroid of the transition's workspace polygon, ``EXCHANGE_Z_HANDOFF`` above the
+table for a hand-to-hand transition (orientation: initial guess aligning each hand's approach
+with its preferred direction, then a local search) or resting on the table for a table
+transition (only rotations about the table normal are searched); (3) a local inverse
+kinematics search (Pinocchio, :func:`pacman_lab.robots.kinematics.solve_ik`) on the arms
+involved must find every grasp's approach and final palm pose; (4) the arc whose IK fails is
+reported, removed from the graph and Dijkstra runs again (:func:`plan_and_convert`).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Protocol
+
+import networkx as nx
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from .builders import pose_mat
+from .database import Snapshot
+from .graph import State
+from .planner import NoPathError, Plan, plan
+
+EXCHANGE_Z_HANDOFF = 0.35  # m above the table top (original planner; MODEL-FACTS)
+EXCHANGE_Z_TABLE = 0.06  # m (original planner, object frame height of their cylinder on the table)
+
+
+class ConversionError(RuntimeError):
+    pass
+
+
+# ------------------------------------------------------------------------------------------
+# Sec. IV-B
+# ------------------------------------------------------------------------------------------
+def normal_mismatch(R_obs: np.ndarray, R_grasp: np.ndarray, normal=(0.0, 0.0, 1.0), symmetry_axis=None) -> float:
+    """Angle (rad) between two object orientations modulo rotations about ``normal`` (world).
+
+    ``R_obs``: observed object rotation in the world; ``R_grasp``: the object rotation the
+    grasp implies (in the end-effector frame, whose z is ``normal``). With a ``symmetry_axis``
+    (object frame) rotations of the object about it are also ignored.
+    """
+    n = np.asarray(normal, float) / np.linalg.norm(normal)
+    a = R_obs.T @ n
+    b = R_grasp.T @ np.array([0.0, 0.0, 1.0])
+    if symmetry_axis is None:
+        return float(np.arccos(np.clip(a @ b, -1.0, 1.0)))
+    s = np.asarray(symmetry_axis, float) / np.linalg.norm(symmetry_axis)
+    return float(abs(np.arccos(np.clip(a @ s, -1, 1)) - np.arccos(np.clip(b @ s, -1, 1))))
+
+
+def workspace_of(db: Snapshot, xy) -> int:
+    for w in sorted(db.workspaces):
+        if db.workspaces[w].contains(xy):
+            return w
+    raise ConversionError(f"object position ({xy[0]:.3f}, {xy[1]:.3f}) lies in no workspace")
+
+
+def cartesian_to_semantic(db: Snapshot, T_obj: np.ndarray, object_id: int = 1, tol: float = np.deg2rad(20.0)) -> State:
+    """``S(e, g, w)`` of an object resting at world pose ``T_obj`` (Sec. IV-B steps 1-3)."""
+    w = workspace_of(db, T_obj[:2, 3])
+    sym = db.objects[object_id].symmetry_axis if object_id in db.objects else None
+    best = (np.inf, None)
+    for g in db.grasps.values():
+        ee = db.end_effectors[g.end_effector_id]
+        if g.object_id != object_id or ee.movable or w not in db.reachability[ee.id]:
+            continue
+        R_g = pose_mat(g.object_in_hand)[:3, :3]  # object in the EE (table) frame
+        d = normal_mismatch(T_obj[:3, :3], R_g, symmetry_axis=sym)
+        if d < best[0]:
+            best = (d, State(ee.id, g.id, w))
+    if best[1] is None:
+        raise ConversionError(f"no non-movable end-effector with grasps of object {object_id} reaches workspace {w}")
+    if best[0] > tol:
+        raise ConversionError(
+            f"no table grasp matches the object pose in workspace {w}: best {np.rad2deg(best[0]):.1f} deg "
+            f"(grasp {best[1].g}) > {np.rad2deg(tol):.1f} deg"
+        )
+    return best[1]
+
+
+# ------------------------------------------------------------------------------------------
+# Sec. IV-D
+# ------------------------------------------------------------------------------------------
+@dataclass
+class Step:
+    """One command of the simplified plan. ``kind``: ``move`` or ``transition``."""
+
+    kind: str
+    src: State
+    dst: State
+    moves: list[State] = field(default_factory=list)  # the collapsed workspace sequence of a move
+
+    def __str__(self):
+        return f"{self.kind}: {self.src} -> {self.dst}"
+
+
+def simplify(states: list[State]) -> list[Step]:
+    """Collapse runs of same-grasp workspace changes into one move (Sec. IV-D)."""
+    steps: list[Step] = []
+    for a, b in zip(states[:-1], states[1:]):
+        if a.g == b.g:  # type 1
+            if steps and steps[-1].kind == "move" and steps[-1].dst == a:
+                steps[-1].dst = b
+                steps[-1].moves.append(b)
+            else:
+                steps.append(Step("move", a, b, [a, b]))
+        else:
+            steps.append(Step("transition", a, b))
+    return steps
+
+
+class DualArm(Protocol):
+    """What the conversion needs from the robot (see :mod:`.robot`)."""
+
+    table_z: float
+
+    def movable(self, ee: int) -> bool: ...
+    def ik(self, ee: int, T_palm: np.ndarray, q_seed: np.ndarray) -> tuple[np.ndarray, bool]: ...
+    def preferred_direction(self, ee: int, point: np.ndarray) -> np.ndarray: ...
+    def home(self) -> np.ndarray: ...
+    arm_index: dict
+    def collision_free(self, q: np.ndarray, T_obj: np.ndarray | None = None, holding=None) -> bool: ...
+
+
+@dataclass
+class Exchange:
+    """The Cartesian data of one transition: where the object is and how each arm holds it."""
+
+    step: Step
+    T_obj: np.ndarray
+    q: np.ndarray  # whole-robot configuration with the involved arms at their final grasp poses
+    q_approach: dict[int, np.ndarray]  # per involved hand: configuration at the approach start
+    tries: int
+
+    def to_dict(self):
+        return {"step": str(self.step), "T_obj": self.T_obj.tolist(), "tries": self.tries}
+
+
+@dataclass
+class CartesianPlan:
+    plan: Plan
+    steps: list[Step]
+    exchanges: list[Exchange]
+    T_start: np.ndarray
+    T_goal: np.ndarray
+
+    def to_dict(self):
+        return {"plan": self.plan.to_dict(), "steps": [str(s) for s in self.steps],
+                "exchanges": [e.to_dict() for e in self.exchanges]}
+
+
+def palm_pose(db: Snapshot, grasp_id: int, T_obj: np.ndarray, waypoint: int = -1) -> np.ndarray:
+    """World palm pose of a grasp's stored trajectory waypoint (Sec. IV-E: object frame -> world)."""
+    return T_obj @ pose_mat(db.grasps[grasp_id].ee_trajectory[waypoint])
+
+
+def resting_pose(db: Snapshot, table_grasp: int, xy, yaw: float, table_z: float) -> np.ndarray:
+    """Object pose on the table for a table grasp, at ``xy`` rotated by ``yaw`` about the normal."""
+    T_table = np.eye(4)
+    T_table[:3, :3] = Rotation.from_euler("z", yaw).as_matrix()
+    T_table[:3, 3] = (xy[0], xy[1], table_z)
+    return T_table @ pose_mat(db.grasps[table_grasp].object_in_hand)
+
+
+def _hand_ik(robot: DualArm, db: Snapshot, ee: int, gid: int, T_obj, q_seed, holding=()):
+    """IK of the approach start and the final grasp pose of hand ``ee``; (q_final, q_approach) or None.
+
+    Solutions must be collision-free (robot, table, object; the hands in ``holding`` may touch it)."""
+    hold = tuple(holding) + (ee,)
+    q_fin, ok = robot.ik(ee, palm_pose(db, gid, T_obj, -1), q_seed,
+                         valid=lambda q: robot.collision_free(q, T_obj, holding=hold))
+    if not ok:
+        return None
+    q_app, ok = robot.ik(ee, palm_pose(db, gid, T_obj, 0), q_fin,
+                         valid=lambda q: robot.collision_free(q, T_obj, holding=tuple(holding)))
+    if not ok:
+        return None
+    return q_fin, q_app
+
+
+def candidate_orientations(db: Snapshot, robot: DualArm, hands: list[tuple[int, int]], point, rng, n: int):
+    """Object rotations for a hand-to-hand exchange, best aligned first (Sec. IV-D).
+
+    Score: sum over the hands of the cosine between the palm's approach direction (palm
+    normal, +x of the palm frame, mapped to the world) and the hand's preferred direction.
+    """
+    cands = Rotation.random(n, random_state=int(rng.integers(2**31))).as_matrix()
+    score = np.zeros(n)
+    for ee, gid in hands:
+        approach_obj = pose_mat(db.grasps[gid].ee_trajectory[-1])[:3, 0]
+        pref = robot.preferred_direction(ee, point)
+        score += np.einsum("kij,j,i->k", cands, approach_obj, pref)
+    return cands[np.argsort(-score)]
+
+
+def _symmetry_axis(db: Snapshot):
+    axes = [o.symmetry_axis for o in db.objects.values()]
+    return None if not axes or axes[0] is None else np.asarray(axes[0], float)
+
+
+def _axis_rotation(axis, angle: float) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, :3] = Rotation.from_rotvec(np.asarray(axis, float) * angle).as_matrix()
+    return T
+
+
+def _azimuths(n: int) -> np.ndarray:
+    """0, +d, -d, +2d, ... : the nominal pose first, then its neighbours."""
+    d = 2 * np.pi / n
+    k = np.arange(n)
+    return np.where(k % 2 == 1, 1, -1) * ((k + 1) // 2) * d
+
+
+def exchange_pose(db: Snapshot, robot: DualArm, step: Step, q: np.ndarray, rng, fixed_T: np.ndarray | None = None,
+                  extra_hands: list[tuple[int, int]] = (), max_tries: int = 12) -> Exchange | None:
+    """Object pose + IK for a transition ``step`` (None if the local IK search fails).
+
+    ``fixed_T``: the object does not move (initial or target pose, or resting where it was
+    put): only the IK of the involved hands is solved. ``extra_hands``: further (ee, grasp)
+    that must reach the same pose (e.g. the hand that picks up again after a table
+    placement)."""
+    hands = [(s.e, s.g) for s in (step.src, step.dst) if robot.movable(s.e)]
+    table = [s for s in (step.src, step.dst) if not robot.movable(s.e)]
+    w = db.workspaces[step.dst.w]
+    c = w.centroid()
+    sym = _symmetry_axis(db)
+    if fixed_T is not None:
+        # the object does not move; for a symmetric object every rotation about its axis is
+        # the same physical pose, so the grasp may be taken at any azimuth
+        poses = [fixed_T] if sym is None else [fixed_T @ _axis_rotation(sym, a) for a in _azimuths(max_tries)]
+    elif table:
+        poses = [resting_pose(db, table[0].g, c, y, robot.table_z) for y in _azimuths(max_tries)]
+    else:
+        point = np.array([c[0], c[1], robot.table_z + EXCHANGE_Z_HANDOFF])
+        poses = []
+        for R in candidate_orientations(db, robot, hands, point, rng, 4 * max_tries)[:max_tries]:
+            T = np.eye(4)
+            T[:3, :3], T[:3, 3] = R, point
+            poses.append(T)
+    for k, T in enumerate(poses):
+        qq = q.copy()
+        q_app = {}
+        ok = True
+        done = []
+        for ee, gid in hands:
+            r = _hand_ik(robot, db, ee, gid, T, qq, holding=done)
+            if r is None:
+                ok = False
+                break
+            qq, q_app[ee] = r
+            done.append(ee)
+        if not ok or not robot.collision_free(qq, T, holding=tuple(done)):
+            continue
+        # hands that take the object from the table later must reach it too, once the
+        # placing arm has gone back home (they act one after the other)
+        for ee, gid in extra_hands:
+            q_chk = qq.copy()
+            for e2, _ in hands:
+                q_chk[robot.arm_index[e2]] = robot.home()[robot.arm_index[e2]]
+            if _hand_ik(robot, db, ee, gid, T, q_chk) is None:
+                ok = False
+                break
+        if ok:
+            return Exchange(step, T, qq, q_app, k + 1)
+    return None
+
+
+def semantic_to_cartesian(db: Snapshot, robot: DualArm, p: Plan, T_start: np.ndarray, T_goal: np.ndarray,
+                          seed: int = 0) -> tuple[CartesianPlan | None, tuple[State, State] | None]:
+    """Convert a plan; returns (plan, None) or (None, failing arc) for re-planning."""
+    rng = np.random.default_rng(seed)
+    steps = simplify(p.states)
+    q = robot.home()
+    T_cur = T_start.copy()
+    moved = False  # has the object left its last known resting pose?
+    exchanges = []
+    for i, st in enumerate(steps):
+        if st.kind == "move":
+            moved = True
+            continue
+        last_into_goal = st.dst == p.states[-1]
+        src_table, dst_table = not robot.movable(st.src.e), not robot.movable(st.dst.e)
+        if last_into_goal:
+            fixed = T_goal  # the user's target pose
+        elif src_table:
+            fixed = T_cur  # picked where it rests
+        elif dst_table:
+            fixed = None  # put down: a resting pose in this workspace
+        else:
+            fixed = None if moved else T_cur  # aerial handoff: where it is, or an exchange pose
+        extra = []
+        nxt = steps[i + 1] if i + 1 < len(steps) else None
+        if fixed is None and dst_table and nxt is not None and nxt.kind == "transition":
+            extra = [(nxt.dst.e, nxt.dst.g)] if robot.movable(nxt.dst.e) else []
+        ex = exchange_pose(db, robot, st, q, rng, fixed_T=fixed, extra_hands=extra)
+        if ex is None:
+            return None, (st.src, st.dst)
+        exchanges.append(ex)
+        q, T_cur, moved = ex.q.copy(), ex.T_obj, False
+        if robot.movable(st.src.e):  # the giving hand lets go and its arm goes back home
+            q[robot.arm_index[st.src.e]] = robot.home()[robot.arm_index[st.src.e]]
+    return CartesianPlan(p, steps, exchanges, T_start, T_goal), None
+
+
+def plan_and_convert(G: nx.DiGraph, db: Snapshot, robot: DualArm, start: State, target: State,
+                     T_start: np.ndarray, T_goal: np.ndarray, seed: int = 0, max_replans: int = 30) -> CartesianPlan:
+    """Dijkstra, conversion, and re-planning without the arcs whose IK failed (Sec. IV-D)."""
+    H = G.copy()
+    removed = []
+    for k in range(max_replans + 1):
+        try:
+            p = plan(H, start, target)
+        except NoPathError as err:
+            raise NoPathError(f"{err} after removing {len(removed)} arcs that failed IK") from None
+        cp, bad = semantic_to_cartesian(db, robot, p, T_start, T_goal, seed=seed)
+        if cp is not None:
+            p.removed_arcs, p.replans = removed, k
+            return cp
+        H.remove_edge(*bad)
+        removed.append(bad)
+    raise NoPathError(f"no IK-feasible plan from {start} to {target} within {max_replans} re-plans")

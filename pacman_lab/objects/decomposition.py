@@ -1,0 +1,134 @@
+"""Convex decomposition (coacd) cached on disk, keyed by mesh hash and parameters.
+
+coacd costs 50-140 s per scan here at its defaults (STACK-NOTES), and the part count sets the
+simulation speed, so decompositions are computed once and looked up in:
+
+1. ``assets/objects/decomp/<key>.npz`` (small, committed: the scans the chapters use),
+2. ``<cache>/decomp/<key>.npz`` with ``<cache>`` = ``pacman_lab.core.paths.cache_dir()``
+   (``$PACMAN_LAB_CACHE`` or ``~/.cache/pacman-lab``), written after a computation.
+
+``key = <mesh key>-<sha256 of the canonical parameter JSON>[:12]``. The mesh key of a scan is its
+file's sha256 (stable across machines, unlike a hash of transformed float vertices); of any other
+mesh the sha256 of its float64 vertices and int64 faces. Parts are stored in the coordinates of
+the mesh that was decomposed; callers transform them.
+
+Chosen settings (:data:`DEFAULT_PARAMS`): measured in ``benchmarks/bench_objects.py`` (shape
+error vs part count and time on the scans), see ``benchmarks/results/objects.json``.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["CoacdParams", "DEFAULT_PARAMS", "mesh_key", "decompose", "cache_file", "hull_parts"]
+
+
+@dataclass(frozen=True)
+class CoacdParams:
+    """coacd.run_coacd arguments (names as in coacd 1.0)."""
+
+    threshold: float = 0.1  # concavity threshold (coacd default 0.05)
+    max_convex_hull: int = -1  # -1: no limit
+    preprocess_mode: str = "auto"
+    preprocess_resolution: int = 50
+    resolution: int = 2000
+    mcts_nodes: int = 20
+    mcts_iterations: int = 150
+    mcts_max_depth: int = 3
+    merge: bool = True
+    seed: int = 0
+
+    def key(self) -> str:
+        blob = json.dumps(asdict(self), sort_keys=True)
+        return hashlib.sha256(blob.encode()).hexdigest()[:12]
+
+
+#: Settings used by the chapters (see the module docstring).
+DEFAULT_PARAMS = CoacdParams()
+
+
+def mesh_key(vertices: np.ndarray, faces: np.ndarray) -> str:
+    h = hashlib.sha256()
+    h.update(np.ascontiguousarray(vertices, dtype=np.float64).tobytes())
+    h.update(np.ascontiguousarray(faces, dtype=np.int64).tobytes())
+    return h.hexdigest()
+
+
+def _dirs() -> list[Path]:
+    from pacman_lab.core import paths
+
+    return [paths.ASSETS / "objects" / "decomp", paths.cache_dir() / "decomp"]
+
+
+def cache_file(key: str, params: CoacdParams) -> Path | None:
+    name = f"{key[:24]}-{params.key()}.npz"
+    for d in _dirs():
+        if (d / name).is_file():
+            return d / name
+    return None
+
+
+def _save(path: Path, parts: list[tuple[np.ndarray, np.ndarray]], meta: dict) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    arrays = {}
+    for i, (v, f) in enumerate(parts):
+        arrays[f"v{i}"] = np.asarray(v, dtype=np.float32)
+        arrays[f"f{i}"] = np.asarray(f, dtype=np.int32)
+    tmp = path.with_name(path.name + f".part{os.getpid()}.npz")
+    np.savez_compressed(tmp, meta=np.array(json.dumps(meta)), **arrays)
+    os.replace(tmp, path)
+
+
+def _load(path: Path) -> tuple[list[tuple[np.ndarray, np.ndarray]], dict]:
+    with np.load(path) as z:
+        meta = json.loads(str(z["meta"]))
+        n = meta["n_parts"]
+        parts = [(z[f"v{i}"].astype(float), z[f"f{i}"].astype(np.int64)) for i in range(n)]
+    return parts, meta
+
+
+def hull_parts(parts: list[tuple[np.ndarray, np.ndarray]]) -> list:
+    """Parts as closed convex ``trimesh.Trimesh`` (hull of each part's vertices)."""
+    import trimesh
+
+    return [trimesh.convex.convex_hull(v) for v, _ in parts]
+
+
+def decompose(vertices: np.ndarray, faces: np.ndarray, params: CoacdParams = DEFAULT_PARAMS,
+              key: str | None = None, write_to: Path | None = None) -> tuple[list, dict]:
+    """Convex parts ``[(vertices, faces), ...]`` and metadata, from cache or computed by coacd.
+
+    ``write_to``: directory for a new cache file (default ``<cache>/decomp``).
+    """
+    from pacman_lab.core import paths
+
+    key = key or mesh_key(vertices, faces)
+    hit = cache_file(key, params)
+    if hit is not None:
+        parts, meta = _load(hit)
+        meta["cache"] = str(hit.name)
+        meta["cached"] = True
+        return parts, meta
+    import coacd
+
+    coacd.set_log_level("error")
+    t0 = time.perf_counter()
+    m = coacd.Mesh(np.asarray(vertices, dtype=float), np.asarray(faces, dtype=int))
+    kw = asdict(params)
+    res = coacd.run_coacd(m, **kw)
+    dt = time.perf_counter() - t0
+    parts = [(np.asarray(v, float), np.asarray(f, np.int64)) for v, f in res]
+    if not parts:
+        raise ValueError(f"coacd returned no parts for mesh {key[:16]}")
+    meta = {"n_parts": len(parts), "seconds": dt, "params": asdict(params), "mesh_key": key}
+    out_dir = Path(write_to) if write_to is not None else paths.cache_dir() / "decomp"
+    path = out_dir / f"{key[:24]}-{params.key()}.npz"
+    _save(path, parts, meta)
+    meta = dict(meta, cache=path.name, cached=False)
+    return parts, meta

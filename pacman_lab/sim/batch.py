@@ -1,0 +1,297 @@
+"""Resumable batch runner: N independent trials over the cores, one JSON line per finished trial.
+
+Issue 2, Sec. 5: every trial's inputs, outcome, metrics and failure reason go to an append-only
+cache (JSON lines, each flushed and fsync'ed), so a killed run resumes where it stopped and
+skips finished trials; a trial that raises, returns a non-finite number or an exploding value
+(|x| > ``max_abs``, e.g. a PhysX blow-up) is recorded ``failed`` with its reason and never stops
+the batch; a worker process that dies (segfault) is detected, the trials it may have held are
+re-run one at a time, and the one that kills a worker alone is recorded failed.
+
+Processes are started with the ``spawn`` method: SAPIEN/PhysX is not fork-safe. ``trial_fn`` must
+therefore be a picklable top-level function ``dict -> dict`` (scripts need a ``__main__`` guard).
+
+Record layout (one line of ``cache_path``)::
+
+    {"key": str, "inputs": dict, "outcome": any, "metrics": dict,
+     "status": "ok" | "failed", "reason": str | None, "duration": float (s)}
+
+``trial_fn`` returns a dict; its ``"outcome"`` entry (default ``None``) and ``"metrics"`` entry
+are stored as such; any other entries are merged into ``metrics``.
+"""
+from __future__ import annotations
+
+import concurrent.futures as cf
+import hashlib
+import json
+import math
+import multiprocessing as mp
+import os
+import time
+import traceback
+from collections import deque
+from collections.abc import Callable, Iterable
+from pathlib import Path
+from typing import Any
+
+__all__ = ["run_batch", "default_key", "load_records", "check_finite"]
+
+#: Values beyond this magnitude mark a trial as unstable (PhysX blow-ups give ~1e8..1e30).
+DEFAULT_MAX_ABS = 1e6
+
+
+def _jsonable(x: Any) -> Any:
+    """Convert numpy scalars/arrays, tuples and paths into plain JSON types."""
+    try:
+        import numpy as np
+    except ImportError:  # pragma: no cover - numpy is a dependency
+        np = None
+    if isinstance(x, dict):
+        return {str(k): _jsonable(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_jsonable(v) for v in x]
+    if np is not None:
+        if isinstance(x, np.ndarray):
+            return _jsonable(x.tolist())
+        if isinstance(x, np.bool_):
+            return bool(x)
+        if isinstance(x, np.integer):
+            return int(x)
+        if isinstance(x, np.floating):
+            return float(x)
+    if isinstance(x, Path):
+        return str(x)
+    return x
+
+
+def default_key(inputs: dict) -> str:
+    """Key of a trial: ``inputs["key"]`` if present, else a hash of the canonical JSON inputs."""
+    if "key" in inputs:
+        return str(inputs["key"])
+    blob = json.dumps(_jsonable(inputs), sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(blob.encode()).hexdigest()[:16]
+
+
+def check_finite(value: Any, max_abs: float = DEFAULT_MAX_ABS, where: str = "result") -> str | None:
+    """First non-finite or exploding number in a nested structure, as a reason string, or None."""
+    if isinstance(value, bool) or value is None or isinstance(value, str):
+        return None
+    if isinstance(value, (int, float)):
+        v = float(value)
+        if not math.isfinite(v):
+            return f"non-finite value {v} at {where}"
+        if abs(v) > max_abs:
+            return f"exploding value {v:.3g} at {where} (|x| > {max_abs:g})"
+        return None
+    if isinstance(value, dict):
+        for k, v in value.items():
+            r = check_finite(v, max_abs, f"{where}.{k}")
+            if r:
+                return r
+        return None
+    if isinstance(value, (list, tuple)):
+        for i, v in enumerate(value):
+            r = check_finite(v, max_abs, f"{where}[{i}]")
+            if r:
+                return r
+        return None
+    return None
+
+
+def _execute(trial_fn: Callable[[dict], dict], key: str, inputs: dict, max_abs: float) -> dict:
+    """Run one trial and build its record; never raises (runs in the worker)."""
+    t0 = time.perf_counter()
+    outcome: Any = None
+    metrics: dict = {}
+    status, reason = "ok", None
+    try:
+        result = trial_fn(dict(inputs))
+        if not isinstance(result, dict):
+            raise TypeError(f"trial_fn must return a dict, got {type(result).__name__}")
+        result = _jsonable(dict(result))
+        outcome = result.pop("outcome", None)
+        metrics = result.pop("metrics", {}) or {}
+        if not isinstance(metrics, dict):
+            raise TypeError(f"'metrics' must be a dict, got {type(metrics).__name__}")
+        metrics.update(result)
+        bad = check_finite({"outcome": outcome, "metrics": metrics}, max_abs, "result")
+        if bad:
+            status, reason = "failed", f"unstable: {bad}"
+    except Exception as exc:  # a failing trial must never stop the batch
+        status = "failed"
+        tb = traceback.extract_tb(exc.__traceback__)
+        where = f" (at {Path(tb[-1].filename).name}:{tb[-1].lineno})" if tb else ""
+        reason = f"{type(exc).__name__}: {exc}{where}"
+    return {
+        "key": key,
+        "inputs": _jsonable(inputs),
+        "outcome": outcome,
+        "metrics": metrics,
+        "status": status,
+        "reason": reason,
+        "duration": time.perf_counter() - t0,
+    }
+
+
+def load_records(cache_path: Path, repair: bool = False) -> dict[str, dict]:
+    """Finished records by key from a cache file (the last record of a key wins: with
+    ``retry_failed`` a re-run supersedes a failed record).
+
+    A killed run can leave a truncated last line: it is ignored, and with ``repair=True`` cut
+    off so that the next append starts on a fresh line.
+    """
+    cache_path = Path(cache_path)
+    records: dict[str, dict] = {}
+    if not cache_path.exists():
+        return records
+    data = cache_path.read_bytes()
+    if repair and data and not data.endswith(b"\n"):
+        cut = data.rfind(b"\n") + 1
+        with open(cache_path, "r+b") as f:
+            f.truncate(cut)
+            f.flush()
+            os.fsync(f.fileno())
+        data = data[:cut]
+    for line in data.splitlines():
+        if not line.strip():
+            continue
+        try:
+            rec = json.loads(line)
+        except json.JSONDecodeError:
+            continue  # truncated line of a killed run
+        if isinstance(rec, dict) and "key" in rec:
+            records[str(rec["key"])] = rec
+    return records
+
+
+class _Writer:
+    """Append-only JSON-lines writer: one line per record, flushed and fsync'ed."""
+
+    def __init__(self, path: Path):
+        path.parent.mkdir(parents=True, exist_ok=True)
+        self._f = open(path, "a", encoding="utf-8")
+
+    def write(self, rec: dict) -> None:
+        self._f.write(json.dumps(rec, sort_keys=True, allow_nan=True) + "\n")
+        self._f.flush()
+        os.fsync(self._f.fileno())
+
+    def close(self) -> None:
+        self._f.close()
+
+
+def run_batch(
+    trial_fn: Callable[[dict], dict],
+    inputs: Iterable[dict],
+    cache_path: Path,
+    workers: int = 2,
+    desc: str = "",
+    key_fn: Callable[[dict], str] | None = None,
+    progress: bool = True,
+    *,
+    max_abs: float = DEFAULT_MAX_ABS,
+    retry_failed: bool = False,
+) -> list[dict]:
+    """Run ``trial_fn`` on every input not yet in ``cache_path``; return all records in input order.
+
+    Parameters
+    ----------
+    trial_fn : picklable top-level function ``dict -> dict`` (see the module docstring).
+    inputs : one dict per trial (JSON-serialisable).
+    cache_path : JSON-lines cache; created if missing, appended to, never rewritten (except
+        for cutting a truncated last line left by a killed run).
+    workers : processes in a spawn-context pool; ``1`` runs in this process (tests, debugging).
+    desc : tqdm label.
+    key_fn : ``inputs -> str`` identifying a trial (default :func:`default_key`); keys must be unique.
+    progress : show a tqdm bar.
+    max_abs : magnitude beyond which a returned number marks the trial unstable (failed).
+    retry_failed : re-run trials recorded ``failed`` (their new record supersedes the old one).
+    """
+    from tqdm.auto import tqdm
+
+    inputs = [dict(i) for i in inputs]
+    key_fn = key_fn or default_key
+    keys = [str(key_fn(i)) for i in inputs]
+    seen: set[str] = set()
+    dups = sorted({k for k in keys if k in seen or seen.add(k)})
+    if dups:
+        raise ValueError(f"run_batch: duplicate trial keys {dups[:5]} (give key_fn or a 'key' entry)")
+    cache_path = Path(cache_path)
+    done = load_records(cache_path, repair=True)
+    if retry_failed:
+        done = {k: r for k, r in done.items() if r.get("status") == "ok"}
+    todo = [(k, i) for k, i in zip(keys, inputs) if k not in done]
+    results: dict[str, dict] = {k: done[k] for k in keys if k in done}
+    writer = _Writer(cache_path)
+    bar = tqdm(total=len(keys), initial=len(keys) - len(todo), desc=desc or "trials",
+               disable=not progress, leave=True)
+
+    def finish(rec: dict) -> None:
+        writer.write(rec)
+        results[rec["key"]] = rec
+        bar.update(1)
+        if rec["status"] != "ok":
+            bar.set_postfix_str(f"failed {sum(r['status'] != 'ok' for r in results.values())}")
+
+    try:
+        if workers <= 1:
+            for k, i in todo:
+                finish(_execute(trial_fn, k, i, max_abs))
+        elif todo:
+            _run_pool(trial_fn, todo, workers, max_abs, finish)
+    finally:
+        bar.close()
+        writer.close()
+    return [results[k] for k in keys]
+
+
+def _run_pool(trial_fn, todo, workers, max_abs, finish) -> None:
+    """Keep at most ``workers`` trials in flight; survive dying workers.
+
+    Bounded submission keeps the set of suspects small when a worker dies (the pool then breaks
+    and every in-flight future fails); suspects are re-run alone, so a trial that kills a
+    worker on its own is identified and recorded failed, and innocent neighbours are re-run.
+    """
+    ctx = mp.get_context("spawn")
+    queue = deque(todo)
+    solo: deque = deque()
+    while queue or solo:
+        pool = cf.ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
+        inflight: dict[cf.Future, tuple[str, dict, bool]] = {}
+        broken = False
+        try:
+            while (queue or solo or inflight) and not broken:
+                # solo suspects run with nothing else in flight
+                while not broken and (queue or solo) and len(inflight) < workers:
+                    if solo:
+                        if inflight:
+                            break
+                        k, i = solo.popleft()
+                        inflight[pool.submit(_execute, trial_fn, k, i, max_abs)] = (k, i, True)
+                        break
+                    k, i = queue.popleft()
+                    inflight[pool.submit(_execute, trial_fn, k, i, max_abs)] = (k, i, False)
+                if not inflight:
+                    continue
+                finished, _ = cf.wait(list(inflight), return_when=cf.FIRST_COMPLETED)
+                for fut in finished:
+                    k, i, alone = inflight.pop(fut)
+                    try:
+                        finish(fut.result())
+                    except cf.process.BrokenProcessPool:
+                        broken = True
+                        if alone:
+                            finish({"key": k, "inputs": _jsonable(i), "outcome": None, "metrics": {},
+                                    "status": "failed",
+                                    "reason": "worker process died (crash or kill) while running this trial alone",
+                                    "duration": float("nan")})
+                        else:
+                            solo.append((k, i))
+                    except Exception as exc:  # e.g. unpicklable inputs or result
+                        finish({"key": k, "inputs": _jsonable(i), "outcome": None, "metrics": {},
+                                "status": "failed", "reason": f"{type(exc).__name__}: {exc}",
+                                "duration": float("nan")})
+            if broken:
+                for fut, (k, i, _alone) in inflight.items():
+                    solo.append((k, i))
+        finally:
+            pool.shutdown(wait=not broken, cancel_futures=True)

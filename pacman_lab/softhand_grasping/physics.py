@@ -1,0 +1,113 @@
+"""Every physical parameter of the A.1 grasp trial, in one place, with its justification.
+
+A.1 Sec. V: "Design parameters like object inertia, contact parameters and joint stiffness and
+friction, were properly chosen to mimic the real hand as closely as possible, they do not need
+to be modified during the simulation campaign." The paper does not list them; ours are below.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, replace
+
+import numpy as np
+
+from pacman_lab.core.paper_values import A1
+
+__all__ = ["PhysicsParams"]
+
+_P = A1["protocol"]
+
+
+@dataclass(frozen=True)
+class PhysicsParams:
+    """Physics of one grasp trial (A.1 Sec. V).
+
+    Time and solver (chosen by measurement, fidelity before speed)
+      dt = 1/500 s, solver_position_iterations = 20, velocity 2 (TGS). The same 7 cup
+      postures (scan, 32 convex parts) gave stable grasps: dt 1/200 with 6 or 12
+      iterations 0/7 (13.5x and 11.4x real time per core), 1/250-20 it 3/7 (5.5x),
+      1/333-8 3/7 (6.1x), 1/500-6 2/7 (4.7x), 1/500-20 5/7 (2.7x), 1/1000-20 4/7 (1.4x,
+      the 4 stable ones among the 5 at 1/500). A 5 ms step loses grasps that a 1-2 ms step
+      keeps, so we pay the 1/500 s step and stay below the issue's 10x target
+      (benchmarks/results/softhand_grasping.json).
+      contact_offset = 2 mm: contacts are generated within this gap; a small value keeps
+        the number of near-miss pairs (Python-side cost, STACK-NOTES) low.
+    Phases (A.1 Sec. V, PaperValue ``A1.protocol``)
+      phase1 = 3 s with the support plane (free closure takes ~2 s), phase2 = 2 s without.
+    Motor torque curve (the same for every trial)
+      eta(t) = eta_max * min(t / ramp, 1): a linear ramp over ``ramp`` = 1.5 s, then held
+        (free closure reaches the limits in about 1 s, A.1: phase 1 is ~1 s longer than it).
+      eta_max = 3 Nm at the synergy coordinate: the joint torque left to squeeze an object
+        is R eta - E q, so with E = 1 Nm/rad an eta near the 1.57 rad range leaves almost no
+        grip once the fingers wrap (measured: 0.8 N total hand force on a cylinder at
+        eta = 1.5 Nm, the object dropped); at 3 Nm the free closure ends at the mechanical
+        limits (the fully closed hand of A.1 Fig. 7) and a wrapped finger still pushes with
+        ~2 Nm per joint.
+    Hand (MODEL-FACTS)
+      joint elasticity E = 1 Nm/rad and synergy R from MODEL-FACTS (``SoftHand``);
+      joint_damping = 0.05 Nm s/rad stands for the joint friction that A.1 models with the
+        damping of its springs (time constant d/E = 50 ms, well below the 1.5 s ramp);
+      twin_coupling = 20 Nm/rad: spring on q_b - q_a of each SR joint (the ADAMS gear-wheel
+        constraint, A.1 Fig. 5c), 10x the half-joint spring 2E; its targets are refreshed
+        every ``coupling_every`` = 1 step: refreshing every 2nd step halves the Python cost
+        but flipped marginal grasps on the test cylinder (stable -> dropped), so we pay it;
+      hand_gravity = False: the hand is carried by a robot; its 5-10 g links would bend the
+        fingers by < 1 % of their range under E = 1 Nm/rad (and would bias the q* check).
+    Contact
+      friction = 1.0 (static = dynamic) for hand and object: rubber-like finger pads on
+        ceramic/steel (0.6-1.2). The Gazebo model's mu = 500 is a simulator trick, not a
+        material value. restitution = 0.
+    Stability criterion (A.1 Sec. V: "velocity of the object ... smaller than a tolerance")
+      speed_tol = 0.02 m/s for the object's centre-of-mass speed at the end of phase 2 (a
+        falling object passes 0.02 m/s after 2 ms of free fall), and the object must still
+        be in the hand: at least ``min_hand_links`` hand links touching it and its centre
+        within ``in_hand_radius`` of the palm centre.
+      penetration_tol = 1 mm: a start configuration whose hand-object overlap is deeper is
+        "interpenetrating" and skipped (A.1 Sec. V).
+      eject_displacement = 2 cm: an untouched object that moved more than this in phase 1
+        was ejected (first strategy's failure mode).
+    """
+
+    dt: float = 1.0 / 500.0  # s
+    solver_position_iterations: int = 20
+    solver_velocity_iterations: int = 2
+    contact_offset: float = 0.002  # m
+    phase1: float = _P["phase1_duration"].value  # s (3 s)
+    phase2: float = _P["phase2_duration"].value  # s (2 s)
+    eta_max: float = 3.0  # Nm
+    ramp: float = 1.5  # s
+    joint_damping: float = 0.05  # Nm s/rad
+    twin_coupling: float = 20.0  # Nm/rad, spring between the two halves of an SR joint
+    coupling_every: int = 1  # steps between updates of the coupling targets
+    hand_gravity: bool = False
+    friction: float = 1.0
+    restitution: float = 0.0
+    object_mass: float | None = None  # kg; None: the object's declared mass
+    speed_tol: float = 0.02  # m/s
+    min_hand_links: int = 2
+    in_hand_radius: float = 0.25  # m
+    penetration_tol: float = 0.001  # m
+    eject_displacement: float = 0.02  # m
+    net_force_steps: int = 10  # steps averaged for eq. 5 at the end
+
+    def eta(self, t: float) -> float:
+        """Motor torque eta(t) in Nm (the one torque-time curve of every trial)."""
+        return float(self.eta_max * min(max(t, 0.0) / self.ramp, 1.0)) if self.ramp > 0 else float(self.eta_max)
+
+    @property
+    def duration(self) -> float:
+        return self.phase1 + self.phase2
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, d: dict | None) -> "PhysicsParams":
+        return cls(**(d or {}))
+
+    def with_(self, **kw) -> "PhysicsParams":
+        return replace(self, **kw)
+
+    def torque_curve(self, n: int = 101) -> tuple[np.ndarray, np.ndarray]:
+        t = np.linspace(0.0, self.duration, n)
+        return t, np.array([self.eta(x) for x in t])

@@ -1,0 +1,107 @@
+"""Tests of chapter 07 (A.7): contact models, transcription, derivatives, solver failures, resim."""
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from pacman_lab.contact_optimisation import SolveFailed, tasks
+from pacman_lab.contact_optimisation import resim as rs
+from pacman_lab.contact_optimisation.models import (Capsule, Disk, Edge, PenaltyParams, funnel_bound,
+                                                    normal_force)
+from pacman_lab.contact_optimisation.transcription import TrajectoryOptimiser, jacobian_check
+from pacman_lab.core.paper_values import A7
+
+
+def test_spring_calibration_eq2():
+    """eq. 2 passes through (0, f_N0) and (hat g_N, hat f_N) and is monotone decreasing in the gap."""
+    pp = PenaltyParams()
+    f = lambda g: float(normal_force(g, pp.f_n0, pp.f_hat, pp.g_hat))
+    assert f(0.0) == pytest.approx(pp.f_n0, rel=1e-9)
+    assert f(pp.g_hat) == pytest.approx(pp.f_hat, rel=1e-9)
+    g = np.linspace(-0.01, 0.02, 50)
+    vals = np.array([f(x) for x in g])
+    assert np.all(np.diff(vals) < 0)
+
+
+def test_funnel_eq5_narrow_at_contact_wide_when_far():
+    pp = PenaltyParams()
+    b = lambda g: float(funnel_bound(g, pp.c1, pp.c2, pp.c3))
+    assert b(0.0) == pytest.approx(np.exp(pp.c1 * pp.c2) + pp.c3, rel=1e-6)
+    g1 = tasks.spring_gap(1.0, pp)  # penetration under a 1 N load
+    assert b(g1) < 0.01  # m/s: (nearly) no sliding in a loaded contact
+    assert b(0.05) > 10.0  # far fingers may move freely
+    assert np.isfinite(b(10.0))  # saturated, no overflow
+
+
+def test_normal_through_centre_gives_no_torque():
+    """A frictionless contact on a disk acts through its centre (column of N has zero torque)."""
+    model, prob = tasks.build("disk_three_ts", 3)
+    q = np.r_[0.001, -0.002, 0.3, prob.meta["q0"][3:]]
+    N, T = (np.array(x) for x in model.grasp_matrix(ca.DM(q), ca.DM(np.zeros(model.nq))))
+    assert np.allclose(N[2], 0.0, atol=1e-12)
+    assert np.allclose(np.abs(T[2]), model.shape.radius, atol=1e-6)  # tangential impulses do turn it
+
+
+def test_capsule_edge_contact_is_flat_midpoint():
+    cap = Capsule(half_length=0.04, radius=0.02, mass=0.1)
+    floor = Edge("floor", (0.0, 0.0), (0.0, 1.0))
+    g, n, p = cap.edge_contact(ca.DM([0.1, 0.02, 0.0]), floor)
+    assert float(g) == pytest.approx(-np.log(2) / cap.beta, abs=1e-9)  # soft minimum of two equal ends
+    assert np.allclose(np.array(p).ravel(), [0.1, 0.0], atol=1e-9)
+
+
+def test_problem_size_counts():
+    """n = N x (per-interval variables) - fixed terminal entries; the capsule's stage matches the paper's."""
+    model, prob = tasks.build("capsule_gripper", 10)
+    assert model.stage_sizes() == A7["task2"]["stage_dims"].value
+    s = prob.size()
+    assert s["n_total"] == 10 * 46 and s["n"] == 10 * 46 - 6
+    m1, p1 = tasks.build("disk_env", 10)
+    assert p1.size()["n_total"] == 10 * (2 * m1.nx + m1.nu)
+
+
+@pytest.mark.parametrize("task", ["disk_env", "capsule_gripper", "disk_three"])
+def test_jacobian_matches_finite_differences(task):
+    model, prob = tasks.build(task, 3)
+    rng = np.random.default_rng(1)
+    W = prob.guess + 1e-3 * rng.standard_normal(prob.guess.shape) * prob.w_scale[:, None]
+    err, mag = jacobian_check(prob, W, prob.homotopy[-1], eps=1e-6, n_cols=25)
+    assert mag > 0
+    assert err < 1e-5 * max(1.0, mag)
+
+
+def test_failed_solve_reports_ipopt_status():
+    model, prob = tasks.build("disk_env", 4)
+    opt = TrajectoryOptimiser(prob, max_iter=2)
+    with pytest.raises(SolveFailed) as ei:
+        opt.solve()
+    assert str(ei.value) == ("IPOPT failed on task 'disk_env' (homotopy stage 0): "
+                             "return_status=Maximum_Iterations_Exceeded, iterations=2")
+    sol = opt.solve(require_success=False)
+    assert not sol.success and sol.status == "Maximum_Iterations_Exceeded"
+
+
+def test_unknown_task_message():
+    with pytest.raises(KeyError, match="unknown task 'spin'"):
+        tasks.build("spin", 10)
+
+
+def test_short_horizon_time_stepping_converges_and_resimulates():
+    """A short in-hand rotation with time stepping: converges, 9a-c nearly complementary, resim agrees."""
+    model, prob = tasks.build("disk_three_ts", 6)
+    sol = TrajectoryOptimiser(prob, max_iter=1500).solve()
+    assert sol.success
+    p = prob.homotopy[-1]
+    q_final = sol.W[prob.layout.slice("q"), -1]
+    assert q_final[2] == pytest.approx(2 * np.pi, abs=1e-8)  # the terminal rotation
+    res = rs.ts_residuals(model, prob, sol.W, p, prob.meta["lam_ref"])
+    assert res["dynamics_eq8_max"] < 1e-6
+    assert res["complementarity_natural_max"] < 0.05
+    sim = rs.resimulate_ts(model, prob, sol.W, p, prob.meta["lam_ref"])
+    assert sim.step_residual < 1e-6
+    assert sim.drift_angle < 0.2  # rad, open-loop replay of 6 steps

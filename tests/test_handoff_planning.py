@@ -1,0 +1,449 @@
+"""A.6: dual-arm handoff planning (database, semantic graph, Dijkstra, conversions, execution)."""
+from __future__ import annotations
+
+import os
+import sqlite3
+
+import networkx as nx
+import numpy as np
+import pytest
+
+from pacman_lab.handoff_planning import builders, database, graph, planner
+from pacman_lab.handoff_planning import reference_search as rs
+from pacman_lab.handoff_planning.database import Database, DatabaseError
+from pacman_lab.handoff_planning.graph import ArcCosts, State
+
+TABLE, LEFT, RIGHT = builders.TABLE, builders.LEFT, builders.RIGHT
+
+
+@pytest.fixture
+def fig4(tmp_path):
+    path = builders.build_fig4(tmp_path / "fig4.sqlite")
+    return database.load(path)
+
+
+# ------------------------------------------------------------------------------- database
+def test_fig4_file_has_the_tables_and_rows_of_fig4(tmp_path):
+    path = builders.build_fig4(tmp_path / "fig4.sqlite")
+    conn = sqlite3.connect(path)  # a plain SQLite file, readable without our code
+    rows = dict(conn.execute("SELECT Grasp_id, Grasp_name FROM Grasps").fetchall())
+    assert rows == {g: n for g, (_, n, _) in builders.FIG4_GRASPS.items()}
+    movable = dict(conn.execute("SELECT Name, Movable FROM EndEffectors").fetchall())
+    assert movable == {"Table": 0, "LeftArm": 1, "RightArm": 1}
+    reach = sorted(conn.execute("SELECT * FROM Reachability").fetchall())
+    assert reach == [(1, 1), (1, 2), (1, 3), (2, 1), (2, 2), (3, 2), (3, 3)]
+    assert sorted(conn.execute("SELECT * FROM WorkspacesAdjacency").fetchall()) == [(1, 2), (2, 3)]
+    trans = conn.execute("SELECT Source_id, Target_id, Transition_type FROM Grasp_transitions").fetchall()
+    allowed = {(g, t) for g, (_, _, ts) in builders.FIG4_GRASPS.items() for t in ts}
+    assert {(a, b) for a, b, _ in trans} == allowed
+    assert dict(((a, b), t) for a, b, t in trans)[(3, 7)] == "pick"
+    assert dict(((a, b), t) for a, b, t in trans)[(5, 2)] == "place"
+    assert dict(((a, b), t) for a, b, t in trans)[(4, 9)] == "handoff"
+    conn.close()
+
+
+def test_grasp_info_round_trips(fig4):
+    g = fig4.grasps[7]  # TopRightArm
+    T = builders.pose_mat(g.ee_trajectory[-1])
+    T_obj_in_hand = builders.pose_mat(g.object_in_hand)
+    assert np.allclose(T @ T_obj_in_hand, np.eye(4), atol=1e-9)
+    assert len(g.hand_trajectory) == len(g.ee_trajectory) > 1
+    # the approach ends at the final pose and starts 10 cm back along the palm normal
+    T0 = builders.pose_mat(g.ee_trajectory[0])
+    assert np.isclose(np.linalg.norm(T[:3, 3] - T0[:3, 3]), builders.APPROACH)
+
+
+def _db_with_basics():
+    db = Database()
+    db.add_object(1, "cylinder")
+    db.add_end_effector(1, "Table", False)
+    db.add_end_effector(2, "LeftArm", True)
+    db.add_workspace(1, "Left", [(0, 0), (1, 0), (1, 1)])
+    ident = builders.pose_vec(np.eye(4))
+    db.add_grasp(database.Grasp(1, 1, 1, "BottomTable", (ident,), (), ident))
+    db.add_grasp(database.Grasp(2, 1, 2, "TopLeft", (ident,), (), ident))
+    return db, ident
+
+
+def test_inserts_are_validated_with_clear_messages():
+    db, ident = _db_with_basics()
+    with pytest.raises(DatabaseError, match=r"^unknown end-effector id 7$"):
+        db.add_grasp(database.Grasp(3, 1, 7, "X", (ident,), (), ident))
+    with pytest.raises(DatabaseError, match=r"^unknown object id 3$"):
+        db.add_grasp(database.Grasp(3, 3, 1, "X", (ident,), (), ident))
+    with pytest.raises(DatabaseError, match=r"^duplicate grasp id 1$"):
+        db.add_grasp(database.Grasp(1, 1, 1, "X", (ident,), (), ident))
+    with pytest.raises(DatabaseError, match=r"^transition \(1 -> 42\) names a missing grasp: 42$"):
+        db.add_transition(1, 42)
+    with pytest.raises(DatabaseError, match=r"^end-effector 2 \(LeftArm\) cannot reach unknown workspace 9$"):
+        db.add_reachability(2, [1, 9])
+    with pytest.raises(DatabaseError, match=r"^unknown workspace id 5$"):
+        db.add_adjacency(1, 5)
+    with pytest.raises(DatabaseError, match=r"has type 'handoff', expected 'pick'"):
+        db.add_transition(1, 2, "handoff")
+    # the failed reachability insert left no partial row (w1 was valid, w9 was not)
+    assert db.counts()["Reachability"] == 0
+    db.add_transition(1, 2)
+    assert db.snapshot().transitions[0].type == "pick"
+
+
+def test_file_is_never_half_written(tmp_path):
+    path = builders.build_fig4(tmp_path / "db.sqlite")
+    before = path.read_bytes()
+    with pytest.raises(DatabaseError):
+        with Database.build(path) as db:
+            db.add_object(1, "cylinder")
+            db.add_end_effector(1, "Table", False)
+            db.add_reachability(1, [3])  # unknown workspace: the whole build is abandoned
+    assert path.read_bytes() == before  # the old file is untouched
+    assert [p.name for p in tmp_path.iterdir()] == ["db.sqlite"]  # no temp file left behind
+    with pytest.raises(DatabaseError, match="is not a grasp database"):
+        sqlite3.connect(tmp_path / "other.sqlite").close()
+        Database.open(tmp_path / "other.sqlite")
+
+
+# ------------------------------------------------------------------------------- graph
+def test_fig4_graph_nodes_and_arcs(fig4):
+    G = graph.build_graph(fig4)
+    # table 3 grasps x 3 workspaces, each hand 3 grasps x 2 workspaces
+    assert G.number_of_nodes() == 9 + 6 + 6
+    t1 = [(u, v) for u, v, d in G.edges(data=True) if d["type"] == 1]
+    assert len(t1) == 12 and all(u.e != TABLE and u.g == v.g for u, v in t1)
+    assert all(G.has_edge(v, u) for u, v in t1)  # both ways
+    t2 = [(u, v, d) for u, v, d in G.edges(data=True) if d["type"] == 2]
+    assert all(u.w == v.w and d["weight"] == 2.0 for u, v, d in t2)
+    # hand-hand transitions only exist in the shared workspace w2
+    assert {u.w for u, v, _ in t2 if u.e != TABLE and v.e != TABLE} == {builders.W_MIDDLE}
+    assert not G.has_edge(State(TABLE, 1, 1), State(TABLE, 1, 2))  # the table does not move
+
+
+def test_fig5_drawing(fig4):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    G = graph.build_graph(fig4)
+    ax = graph.draw_graph(G, fig4)
+    labels = sorted(t.get_text() for t in ax.texts if t.get_text() in "TBS")
+    assert labels.count("T") == labels.count("B") == labels.count("S") == 7
+    assert graph.ee_colour("LeftArm") == "cyan" and graph.ee_colour("RightArm") == "green"
+    assert graph.ee_colour("Table") == "red"
+    assert len(ax.get_legend().get_texts()) == 5
+
+
+FIG7 = (State(TABLE, 3, 3), State(TABLE, 3, 1))  # upright in the right workspace -> upright on the left
+FIG8 = (State(TABLE, 2, 3), State(TABLE, 2, 1))  # lying on its side, right -> left
+
+
+def _best_via_table(db, start, target):
+    """Cheapest cost of a path forced through an intermediate table state (independent search)."""
+    d0 = rs.uniform_cost(db, start)
+    best = np.inf
+    for s, c in d0.items():
+        if s.e == TABLE and s not in (start, target):
+            best = min(best, c + rs.uniform_cost(db, s).get(target, np.inf))
+    return best
+
+
+def test_fig7_table_avoided(fig4):
+    G = graph.build_graph(fig4)
+    p = planner.plan(G, *FIG7)
+    assert rs.check_plan_stepwise(fig4, p.states, p.cost) == []
+    assert not p.uses_intermediate(TABLE)
+    assert p.cost == 8.0 and p.n_transitions == 3  # pick, handoff, place
+    assert _best_via_table(fig4, *FIG7) > p.cost  # using the table needs more transitions
+
+
+def test_fig8_table_used_as_shortest(fig4):
+    G = graph.build_graph(fig4)
+    p = planner.plan(G, *FIG8)
+    assert rs.check_plan_stepwise(fig4, p.states, p.cost) == []
+    assert p.uses_intermediate(TABLE)
+    H = G.copy()
+    H.remove_nodes_from([s for s in G if s.e == TABLE and s not in FIG8])
+    assert planner.plan(H, *FIG8).cost > p.cost  # avoiding the table is longer
+
+
+def test_no_path_names_start_and_target(fig4):
+    G = graph.build_graph(fig4)
+    G.remove_edges_from([(u, v) for u, v in G.edges if v.w == 1])
+    with pytest.raises(planner.NoPathError, match=r"^no path from S\(e1, g3, w3\) to S\(e1, g3, w1\)$"):
+        planner.plan(G, *FIG7)
+    with pytest.raises(planner.NoPathError, match=r"start state S\(e9, g3, w3\) is not a node"):
+        planner.plan(G, State(9, 3, 3), FIG7[1])
+
+
+def test_replanning_removes_failing_arc(fig4):
+    G = graph.build_graph(fig4)
+    first = planner.plan(G, *FIG7)
+    bad = (first.states[2], first.states[3])  # the aerial handoff of the first plan fails IK
+    p = planner.plan_with_feasibility(G, *FIG7, arc_feasible=lambda a, b: (a, b) != bad)
+    assert p.removed_arcs == [bad] and p.replans == 1
+    assert bad not in set(zip(p.states[:-1], p.states[1:]))
+    assert p.cost >= first.cost
+    with pytest.raises(planner.NoPathError, match="after removing"):
+        planner.plan_with_feasibility(G, *FIG7, arc_feasible=lambda a, b: a.w != 2)
+
+
+@pytest.mark.parametrize("seed", range(25))
+def test_random_databases_match_independent_bfs(seed, tmp_path):
+    rng = np.random.default_rng(seed)
+    snap = builders.random_snapshot(rng, n_workspaces=int(rng.integers(2, 6)), n_end_effectors=int(rng.integers(2, 5)))
+    if seed < 3:  # a few go through the SQLite file to exercise the validated inserts
+        snap = database.load(database.snapshot_to_file(snap, tmp_path / "r.sqlite"))
+    G = graph.build_graph(snap)
+    nodes = sorted(G.nodes)
+    for _ in range(10):
+        s, t = (nodes[i] for i in rng.integers(0, len(nodes), 2))
+        ref = rs.bfs_cost(snap, s, t)
+        if ref is None:
+            with pytest.raises(planner.NoPathError):
+                planner.plan(G, s, t)
+            assert not nx.has_path(G, s, t)
+        else:
+            p = planner.plan(G, s, t)
+            assert p.cost == ref
+            assert rs.check_plan_stepwise(snap, p.states, p.cost) == []
+
+
+def test_quality_costs_prefer_better_grasps(fig4):
+    # Fig. 8 ties between the table's side (g2) and top (g1) grasps in w2; a poor g1 decides it
+    import dataclasses
+
+    for bad in (1, 2):
+        db = dataclasses.replace(fig4, grasps=dict(fig4.grasps))
+        db.grasps[bad] = dataclasses.replace(db.grasps[bad], quality=0.1)
+        costs = ArcCosts(quality=5.0)
+        p = planner.plan(graph.build_graph(db, costs), *FIG8)
+        assert all(s.g != bad for s in p.states[1:-1])
+        assert rs.check_plan_stepwise(db, p.states, p.cost, costs) == []
+
+
+# ------------------------------------------------------------------------------- conversions
+from pacman_lab.handoff_planning import conversion  # noqa: E402
+from scipy.spatial.transform import Rotation  # noqa: E402
+
+
+def _resting(db, gid, x, y, yaw, z=0.0):
+    return conversion.resting_pose(db, gid, (x, y), yaw, z)
+
+
+def test_cartesian_to_semantic_invariant_to_translation_and_yaw(fig4):
+    rng = np.random.default_rng(3)
+    for gid, name in ((3, "BottomTable"), (2, "SideTable"), (1, "TopTable")):
+        for _ in range(10):
+            x, y = rng.uniform(-1.6, -0.1), rng.uniform(-0.55, 0.55)
+            T = _resting(fig4, gid, x, y, rng.uniform(-np.pi, np.pi), z=rng.uniform(0, 1))
+            # a symmetric cylinder may also be turned about its own axis
+            T = T @ conversion._axis_rotation((0, 0, 1), rng.uniform(-np.pi, np.pi))
+            s = conversion.cartesian_to_semantic(fig4, T)
+            assert fig4.grasps[s.g].name == name and s.e == TABLE
+            assert fig4.workspaces[s.w].contains((x, y))
+    T = _resting(fig4, 3, -0.8, 0.0, 0.0)
+    T[:3, :3] = Rotation.from_euler("x", 45, degrees=True).as_matrix()  # tilted: no table grasp
+    with pytest.raises(conversion.ConversionError, match=r"no table grasp matches the object pose in workspace 2: best 45.0 deg"):
+        conversion.cartesian_to_semantic(fig4, T)
+    with pytest.raises(conversion.ConversionError, match=r"^object position \(0.500, 0.000\) lies in no workspace$"):
+        conversion.cartesian_to_semantic(fig4, _resting(fig4, 3, 0.5, 0.0, 0.0))
+
+
+def test_normal_mismatch_ignores_rotations_about_the_normal():
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        R = Rotation.random(random_state=rng).as_matrix()
+        Rz = Rotation.from_euler("z", rng.uniform(-np.pi, np.pi)).as_matrix()
+        assert conversion.normal_mismatch(Rz @ R, R) < 1e-6
+        tilt = Rotation.from_euler("x", 30, degrees=True).as_matrix()
+        assert abs(np.rad2deg(conversion.normal_mismatch(tilt @ R, R)) - 30) < 1e-6
+
+
+def test_plan_simplification(fig4):
+    p = planner.plan(graph.build_graph(fig4), *FIG7)
+    steps = conversion.simplify(p.states)
+    assert [s.kind for s in steps] == ["transition", "move", "transition", "move", "transition"]
+    long = [State(2, 5, 1), State(2, 5, 2), State(2, 5, 3), State(1, 2, 3)]
+    steps = conversion.simplify(long)
+    assert [s.kind for s in steps] == ["move", "transition"] and steps[0].dst == State(2, 5, 3)
+
+
+class _FakeArms:
+    """A robot whose IK fails for every palm pose higher than ``ceiling`` (0.2 m: no aerial handoff)."""
+
+    table_z = 0.0
+    arm_index = {LEFT: np.arange(0, 7), RIGHT: np.arange(7, 14)}
+
+    def __init__(self, ceiling=0.3):
+        self.ceiling, self.calls = ceiling, 0
+
+    def movable(self, ee):
+        return ee in (LEFT, RIGHT)
+
+    def ik(self, ee, T_palm, q_seed, valid=None):
+        self.calls += 1
+        return q_seed, bool(T_palm[2, 3] < self.ceiling)
+
+    def preferred_direction(self, ee, point):
+        return np.array([0.0, 1.0 if ee == LEFT else -1.0, 0.0])
+
+    def home(self):
+        return np.zeros(14)
+
+    def collision_free(self, q, T_obj=None, holding=None):
+        return True
+
+
+def test_ik_failure_removes_the_arc_and_dijkstra_reruns(fig4):
+    G = graph.build_graph(fig4)
+    T_s = _resting(fig4, 3, -0.85, 0.35, 0.0)
+    T_g = _resting(fig4, 3, -0.85, -0.35, 0.0)
+    first = planner.plan(G, *FIG7)
+    assert any(a.e != TABLE and b.e != TABLE for a, b in zip(first.states[:-1], first.states[1:]) if a.g != b.g)
+    cp = conversion.plan_and_convert(G, fig4, _FakeArms(ceiling=0.2), *FIG7, T_s, T_g)
+    assert cp.plan.removed_arcs and cp.plan.replans >= 1
+    # arcs of the first plan failed (its top grasp approaches from above, its handoff is 0.35 m up)
+    assert set(cp.plan.removed_arcs) & set(zip(first.states[:-1], first.states[1:]))
+    assert all(G.edges[a, b]["type"] == 2 for a, b in cp.plan.removed_arcs)
+    assert cp.plan.states != first.states
+    for ex in cp.exchanges:  # every hand pose of the converted plan satisfies the (fake) IK
+        for st in (ex.step.src, ex.step.dst):
+            if st.e != TABLE:
+                for k in (0, -1):
+                    assert conversion.palm_pose(fig4, st.g, ex.T_obj, k)[2, 3] < 0.2
+    mid = [ex for ex in cp.exchanges if ex.step.dst.w == 2]
+    assert mid and np.allclose(mid[0].T_obj[:2, 3], fig4.workspaces[2].centroid())
+    with pytest.raises(planner.NoPathError, match="arcs that failed IK"):
+        conversion.plan_and_convert(G, fig4, _FakeArms(ceiling=-1.0), *FIG7, T_s, T_g)
+
+
+def test_hand_to_hand_exchange_pose_is_035_above_the_table(fig4):
+    arms = _FakeArms(ceiling=10.0)
+    step = conversion.Step("transition", State(RIGHT, 7, 2), State(LEFT, 5, 2))
+    ex = conversion.exchange_pose(fig4, arms, step, arms.home(), np.random.default_rng(0))
+    assert np.allclose(ex.T_obj[:3, 3], [*fig4.workspaces[2].centroid(), conversion.EXCHANGE_Z_HANDOFF])
+    # the orientation is the best aligned with the hands' preferred directions among the candidates
+    approach_left = ex.T_obj[:3, :3] @ builders.pose_mat(fig4.grasps[5].ee_trajectory[-1])[:3, 0]
+    assert approach_left[1] > 0.5
+
+
+# ------------------------------------------------------------------------------- robot (IK, collisions)
+@pytest.fixture(scope="module")
+def vito():
+    from pacman_lab.handoff_planning.robot import VitoPlanner
+
+    return VitoPlanner(seed=0, n_seed_samples=300)
+
+
+def test_ik_round_trips(vito):
+    rng = np.random.default_rng(1)
+    q0 = vito.home()
+    for ee in (LEFT, RIGHT):
+        idx = vito.arm_index[ee]
+        for _ in range(4):
+            q = q0.copy()
+            q[idx] = rng.uniform(vito.kin.lower[idx], vito.kin.upper[idx]) * 0.8
+            T = vito.kin.frame_pose(q, vito.palm_frame(ee))
+            q2, ok = vito.ik(ee, T, q0)
+            assert ok
+            assert np.allclose(vito.kin.frame_pose(q2, vito.palm_frame(ee)), T, atol=2e-3)
+            other = vito.arm_index[LEFT if ee == RIGHT else RIGHT]
+            assert np.array_equal(q2[other], q0[other])  # only the arm involved moves
+
+
+def test_collision_checker_sees_table_and_object(vito):
+    q = vito.home()
+    assert vito.collision_free(q)
+    T = np.eye(4)
+    T[:3, 3] = vito.kin.frame_pose(q, vito.palm_frame(LEFT))[:3, 3]  # the object inside the left palm
+    assert vito.collision_free(q, T, holding=(LEFT,))  # a held object may touch its hand
+    ok, pairs = vito.collision_free(q, T, holding=(), return_pairs=True)
+    assert not ok and any("object" in p for p in pairs[0])
+    T[:3, 3] = (-0.875, 0.0, vito.table_z - 0.01)  # resting on (touching) the table: not a collision
+    assert vito.collision_free(q, T, holding=())
+    # random left-arm configurations: some hit the table, some the torso or the other arm, some are free
+    Q, _ = vito._seed_table[LEFT]
+    hits = set()
+    n_free = 0
+    for qa in Q[:60]:
+        qq = q.copy()
+        qq[vito.arm_index[LEFT]] = qa
+        ok, pairs = vito.collision_free(qq, return_pairs=True)
+        n_free += ok
+        hits |= {g for p in pairs for g in p if not g.startswith("left")}
+    assert n_free > 0 and "table" in hits
+
+
+# ------------------------------------------------------------------------------- execution
+def test_rrt_connect_path_is_collision_free(vito):
+    from pacman_lab.handoff_planning import execution
+
+    q0 = vito.home()
+    # a palm pose low over the left workspace, palm down
+    T = builders.frame([0, 0, -1.0], [0, 1.0, 0], (-0.85, -0.3, vito.table_z + 0.2))
+    q1, ok = vito.ik(LEFT, T, q0, valid=lambda q: vito.collision_free(q))
+    assert ok
+    path = execution.rrt_connect(vito, q0, q1, LEFT, lambda q: vito.collision_free(q, moving=LEFT), time_limit=5.0)
+    assert np.allclose(path[0], q0) and np.allclose(path[-1], q1, atol=1e-6)
+    assert np.max(np.abs(np.diff(path, axis=0))) <= 0.05 + 1e-9  # densified
+    assert all(vito.collision_free(q) for q in path[::3])
+    right = vito.arm_index[RIGHT]
+    assert np.all(path[:, right] == q0[right])  # one arm moves
+
+
+def test_sapien_object_moves_only_by_contact_and_monitor_sees_a_drop(vito):
+    from pacman_lab.handoff_planning import execution
+
+    T_obj = np.eye(4)
+    T_obj[:3, 3] = (-0.85, 0.33, vito.table_z + builders.CYLINDER_HEIGHT / 2)
+    q0 = vito.home()
+    segs = [execution.Segment("close", RIGHT, eta=1.5, T_obj_expected=T_obj),  # far from the object
+            execution.Segment("open", RIGHT, eta=0.0, T_obj_expected=T_obj)]
+    script = execution.Script(segs, q0, T_obj, T_obj, 0.0)
+    xp = execution.ExecParams(close_time=0.5, settle_time=0.1)
+    r = execution.execute(script, vito, xp, record=False)
+    # nothing touched the cylinder: it stays where it stands (no attachment, no teleport)
+    assert r.position_error < 1e-3 and r.angle_error < 1e-2 and r.success and not r.monitor_events
+    assert r.segments_done == 2
+
+    def knock(k, scene, obj):  # a disturbance after the first segment: the object is pushed off
+        if k == 0:
+            obj.find_component_by_type(__import__("sapien").physx.PhysxRigidDynamicComponent).set_linear_velocity([0, 2.0, 0])
+
+    r = execution.execute(script, vito, xp, record=False, perturb=knock)
+    # seen at the next check (the push acts during segment 1), and the script stops there
+    assert r.monitor_events and r.monitor_events[0]["segment"] == 1 and r.segments_done == 2
+    assert r.monitor_events[0]["deviation_m"] > xp.slip_tol and not r.success
+
+
+def test_experiment_database_and_experiment2_plan(vito):
+    """Sec. VI-B, Experiment 2: a lying cylinder goes right -> left through the table."""
+    from pacman_lab.handoff_planning import experiment_db as ed
+    from pacman_lab.handoff_planning.chapter import EXPERIMENTS, resting
+
+    az = (np.pi / 2, 3 * np.pi / 2)
+    # the synthesis step is stood in by its recorded geometry here (the chapter runs the A.1 trials)
+    synth = [ed.SynthesisResult(k, a, builders.hand_grasp_pose(k, a), False, "not simulated", np.zeros(33), 0.0,
+                                np.linalg.inv(builders.hand_grasp_pose(k, a)), 0.0, 0.0)
+             for k in ed.KINDS for a in az]
+    snap, rep = ed.experiment_snapshot(ed.ExperimentDBParams(azimuths=az), synth=synth)
+    names = {g.id: g.name for g in snap.grasps.values()}
+    side_table = [g for g, n in names.items() if n == "SideTable"][0]
+    partners = {names[t.target] for t in snap.transitions if t.source == side_table}
+    assert partners == {"SideLeftHand@90", "SideRightHand@90"}  # only from above when it lies down
+    top_top = [(names[t.source], names[t.target]) for t in snap.transitions
+               if names[t.source].startswith("Top") and names[t.target].startswith("Top") and "Table" not in names[t.source] + names[t.target]]
+    assert not top_top  # two hands cannot both hold the top face
+    assert rep["pairs_checked"] == 3 * 12 + 6 * 6  # table x hands + left x right
+    spec = EXPERIMENTS["exp2"]
+    T_s, T_g = resting("side", *spec["start"], vito.table_z), resting("side", *spec["goal"], vito.table_z)
+    s, g = conversion.cartesian_to_semantic(snap, T_s), conversion.cartesian_to_semantic(snap, T_g)
+    G = graph.build_graph(snap)
+    cp = conversion.plan_and_convert(G, snap, vito, s, g, T_s, T_g)
+    assert cp.plan.uses_intermediate(TABLE)
+    assert [names[x.g] for x in cp.plan.states][1].startswith("SideRightHand")
+    assert [names[x.g] for x in cp.plan.states][-2].startswith("SideLeftHand")
+    for ex in cp.exchanges:  # IK round trip of every hand pose of the Cartesian plan
+        for st in (ex.step.src, ex.step.dst):
+            if st.e != TABLE:
+                T_palm = conversion.palm_pose(snap, st.g, ex.T_obj, -1)
+                q_arm = ex.q if st == ex.step.dst else None
+                if q_arm is not None:
+                    assert np.allclose(vito.kin.frame_pose(q_arm, vito.palm_frame(st.e)), T_palm, atol=2e-3)

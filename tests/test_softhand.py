@@ -1,0 +1,137 @@
+"""SoftHand URDF writer and synergy handle (issue 2 Sec. 4 and 9; A.1 eq. 1-2)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from pacman_lab.robots.softhand import (
+    SoftHand,
+    SynergyDrive,
+    softhand_urdf,
+    softhand_urdf_fragment,
+    write_softhand_urdf,
+)
+from pacman_lab.robots.urdf import URDFBuilder, parse_urdf_xml, robot_xml, validate_urdf_tree
+
+
+@pytest.mark.parametrize("side", ["right", "left"])
+def test_urdf_structure(side):
+    h = SoftHand(side)
+    root = parse_urdf_xml(softhand_urdf(side))
+    assert validate_urdf_tree(root) == f"{side}_hand_root_link"
+    revolute = [j.get("name") for j in root.findall("joint") if j.get("type") == "revolute"]
+    assert len(revolute) == 33 and sorted(revolute) == sorted(h.joint_names)
+    assert len(h.primary_names) == 19 and h.flex_mask.sum() == 14
+    # every link has a primitive collision and no visual
+    for link in root.findall("link"):
+        assert link.find("visual") is None
+        for c in link.findall("collision"):
+            assert c.find("geometry")[0].tag in ("box", "sphere", "cylinder")
+    # each SR half has half the range: 0..45 deg
+    for j in root.findall("joint"):
+        if j.get("name").endswith(("_a_joint", "_b_joint")):
+            assert float(j.find("limit").get("upper")) == pytest.approx(np.deg2rad(45))
+
+
+def test_write_is_deterministic(tmp_path):
+    p = write_softhand_urdf("right")
+    assert p.name == "softhand_right.urdf" and p.read_text() == softhand_urdf("right")
+    assert softhand_urdf("left") != softhand_urdf("right")
+
+
+def test_fragment_hangs_from_arm_7_link():
+    b = URDFBuilder()
+    b.link("arm_7_link", mass=0.25, inertia=(1e-3, 1e-3, 1e-3))
+    xml = robot_xml("arm_and_hand", b.fragment(), softhand_urdf_fragment("left", "left_hand_", "arm_7_link"))
+    root = parse_urdf_xml(xml)
+    assert validate_urdf_tree(root) == "arm_7_link"
+    mount = [j for j in root.findall("joint") if j.get("name") == "left_hand_mount_joint"][0]
+    assert mount.find("parent").get("link") == "arm_7_link" and mount.get("type") == "fixed"
+
+
+def test_bad_side():
+    with pytest.raises(ValueError, match="side must be 'right' or 'left', got 'middle'"):
+        SoftHand("middle")
+    with pytest.raises(ValueError, match="got 'up'"):
+        softhand_urdf("up")
+
+
+def test_left_mirrors_right_pinocchio():
+    """Same joint angles: every left link is the right one reflected in the palm's xz plane."""
+    pin = pytest.importorskip("pinocchio")
+    models = {s: pin.buildModelFromXML(softhand_urdf(s, prefix="h_")) for s in ("right", "left")}
+    data = {s: m.createData() for s, m in models.items()}
+    rng = np.random.default_rng(0)
+    h = SoftHand("right", prefix="h_")
+    M = np.diag([1.0, -1.0, 1.0])
+    for _ in range(5):
+        qc = rng.uniform(h.lower_full, h.upper_full)  # canonical order
+        for s, m in models.items():
+            q = np.zeros(m.nq)
+            for name, v in zip(h.joint_names, qc):
+                q[m.joints[m.getJointId(name)].idx_q] = v
+            pin.framesForwardKinematics(m, data[s], q)
+        mr, ml = models["right"], models["left"]
+        for f in mr.frames:
+            if f.type != pin.FrameType.BODY:
+                continue
+            pr = data["right"].oMf[mr.getFrameId(f.name)].translation
+            pl = data["left"].oMf[ml.getFrameId(f.name)].translation
+            np.testing.assert_allclose(pl, M @ pr, atol=1e-9)
+
+
+def test_synergy_algebra():
+    h = SoftHand()
+    assert h.R.shape == (19,) and h.R_full.shape == (33,)
+    eta = 1.0
+    qs = h.steady_state(eta)
+    # unclipped joints are at rest under eq. 2
+    inside = (qs > h.lower + 1e-9) & (qs < h.upper - 1e-9)
+    assert inside.sum() >= 15
+    np.testing.assert_allclose(h.synergy_torques(eta, qs)[inside], 0.0, atol=1e-12)
+    # the 33-joint form with per-half springs 2E has the same rest point
+    np.testing.assert_allclose(h.synergy_torques(eta, h.expand(qs))[np.isin(h.primary_of, np.where(inside)[0])], 0.0,
+                               atol=1e-12)
+    assert h.synergy_value(qs) == pytest.approx(h.synergy_value(h.expand(qs)))
+    assert h.synergy_value(qs) == pytest.approx(float(h.R @ qs))
+    # a large torque clips at the mechanical limits: flex 90 deg, thumb abduction 90, others 30
+    q_big = h.steady_state(100.0)
+    np.testing.assert_allclose(q_big[h.flex_mask], np.pi / 2)
+    assert h.closure_index(q_big) == pytest.approx(100.0)
+    assert h.twin_residual(h.expand(qs)) == 0.0
+    with pytest.raises(ValueError, match="19 or 33"):
+        h.synergy_value(np.zeros(5))
+
+
+def _free_closure(eta_max, side="right", T=2.5, dt=1 / 200):
+    from pacman_lab.sim.scene import load_urdf, make_scene
+
+    h = SoftHand(side)
+    sc = make_scene(dt=dt, ground_z=None, solver_position_iterations=8, solver_velocity_iterations=1, seed=0)
+    art = load_urdf(sc, softhand_urdf(side), fix_root_link=True)
+    for link in art.get_links():
+        for s in link.get_collision_shapes():
+            s.set_collision_groups([1, 2, 0, 0])  # no self-collision
+    drive = SynergyDrive(h, art, disable_gravity=True)
+    names = [j.get_name() for j in art.get_active_joints()]
+    assert names == h.joint_names  # "joint names in articulation order"
+    traj = []
+    for i in range(int(T / dt)):
+        drive.apply(eta_max * min(i * dt / 1.5, 1.0))
+        sc.step()
+        traj.append(drive.q_full())
+    return h, np.array(traj)
+
+
+@pytest.mark.parametrize("eta,side", [(1.0, "right"), (2.0, "left")])
+def test_free_closure_reaches_steady_state(eta, side):
+    """q -> q* = E^-1 R^T eta clipped at the limits, within 2 % (issue 2 Sec. 9)."""
+    h, traj = _free_closure(eta, side)
+    q = h.collapse(traj[-1])
+    qs = h.steady_state(eta)
+    scale = np.maximum(np.abs(qs), 0.1)
+    assert np.all(np.abs(q - qs) <= 0.02 * scale), np.abs(q - qs) / scale
+    # twins equal at rest (identical torque and stiffness), and not wildly apart on the way
+    assert h.twin_residual(traj[-1]) < 0.01  # rad; measured ~0.009 at 1 s after the ramp
+    assert h.twin_residual(traj) < 0.15

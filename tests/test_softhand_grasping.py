@@ -1,0 +1,194 @@
+"""A.1 chapter: indices, sampling, contact queries, the grasp trial and the chapter pipeline."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from pacman_lab.softhand_grasping import Params, Results, run
+from pacman_lab.softhand_grasping.indices import closure_index, cq_index, net_force
+from pacman_lab.softhand_grasping.physics import PhysicsParams
+from pacman_lab.softhand_grasping.sampling import mesh_point_poses, neighbourhood, spherical_poses
+
+
+# ----------------------------------------------------------------------------- indices
+def test_cq_index_eq3():
+    assert cq_index(10, 80) == pytest.approx(12.5)
+    assert cq_index(0, 8) == 0.0
+    with pytest.raises(ValueError, match="c_b .* must be positive, got 0"):
+        cq_index(0, 0)
+    with pytest.raises(ValueError, match=r"g_b must lie in \[0, c_b=8\], got 9"):
+        cq_index(9, 8)
+
+
+def test_closure_index_eq4():
+    assert closure_index([0.5, 1.0], [1.0, 2.0]) == pytest.approx(50.0)
+    assert closure_index([np.pi / 2] * 14, [np.pi / 2] * 14) == pytest.approx(100.0)
+    with pytest.raises(ValueError, match="equal-length"):
+        closure_index([1.0], [1.0, 2.0])
+    with pytest.raises(ValueError, match="must be positive"):
+        closure_index([1.0], [0.0])
+
+
+def test_net_force_eq5():
+    # two opposing 5 N squeezes on a 3 N object: sqrt(25 + 25 - 9)
+    f = [np.array([5.0, 0, 0]), np.array([-5.0, 0, 0])]
+    assert net_force(f, [0, 0, -3.0]) == pytest.approx(np.sqrt(41.0))
+    assert net_force(f, 3.0) == pytest.approx(np.sqrt(41.0))
+    # contact forces weaker than the weight (the rest carried elsewhere): reported as 0
+    assert net_force([np.array([0, 0, 1.0])], 3.0) == 0.0
+    assert net_force([], 0.0) == 0.0
+
+
+# ----------------------------------------------------------------------------- sampling
+def test_mesh_point_poses_follow_the_paper():
+    p, n = np.array([0.1, 0.0, 0.05]), np.array([1.0, 0.0, 0.0])
+    poses = mesh_point_poses(p, n, n_rot=8, offset=0.005)
+    assert len(poses) == 8
+    for T in poses:
+        R = T[:3, :3]
+        np.testing.assert_allclose(R.T @ R, np.eye(3), atol=1e-12)
+        assert np.linalg.det(R) == pytest.approx(1.0)
+        np.testing.assert_allclose(T[:3, 2], -n)  # palm faces the object
+        np.testing.assert_allclose(T[:3, 3], p + 0.005 * n)  # 5 mm out along the normal
+    xs = np.array([T[:3, 0] for T in poses])
+    ang = np.degrees(np.arccos(np.clip(xs @ xs[0], -1, 1)))
+    np.testing.assert_allclose(sorted(ang)[:3], [0.0, 45.0, 45.0], atol=1e-9)
+
+
+def test_spherical_poses_point_at_the_centre():
+    out = spherical_poses(np.zeros(3), [0.1], [0.0, np.pi / 2], [0.0], n_rot=2)
+    assert len(out) == 4
+    for lab, T in out:
+        assert np.linalg.norm(T[:3, 3]) == pytest.approx(0.1)
+        np.testing.assert_allclose(T[:3, 2], -T[:3, 3] / 0.1, atol=1e-12)
+
+
+def test_neighbourhood_is_10_of_the_40_nearest():
+    rng = np.random.default_rng(0)
+    pts = rng.uniform(-1, 1, (500, 3))
+    idx = neighbourhood(pts, 7, np.random.default_rng(1), k=40, choose=10)
+    d = np.linalg.norm(pts - pts[7], axis=1)
+    nearest40 = set(np.argsort(d)[1:41])
+    assert len(idx) == 10 and len(set(idx)) == 10 and 7 not in idx and set(idx) <= nearest40
+    np.testing.assert_array_equal(idx, neighbourhood(pts, 7, np.random.default_rng(1)))
+    with pytest.raises(IndexError, match="index 600 outside 0..499"):
+        neighbourhood(pts, 600, rng)
+
+
+# ----------------------------------------------------------------------------- contacts
+def test_contact_forces_box_on_ground():
+    from pacman_lab.sim.contacts import body_speed, contacts_between, forces_by_link, total_force
+    from pacman_lab.sim.scene import add_box, make_scene
+
+    sc = make_scene(dt=0.005, seed=0)
+    box = add_box(sc, (0.05, 0.05, 0.05), (0, 0, 0.05), static=False, mass=2.0, name="cube")
+    for _ in range(100):
+        sc.step()
+    pts = contacts_between(sc, "cube", "ground")
+    assert pts and all(p.a == "cube" and p.b == "ground" for p in pts)
+    np.testing.assert_allclose(total_force(pts), [0, 0, 2.0 * 9.81], atol=0.05)
+    assert all(p.normal[2] > 0.99 for p in pts)  # from the ground into the cube
+    # the reversed selection gives the reaction on the ground
+    np.testing.assert_allclose(total_force(contacts_between(sc, "ground", "cube")), [0, 0, -2.0 * 9.81], atol=0.05)
+    assert set(forces_by_link(pts)) == {"cube"}
+    assert body_speed(box) < 1e-3
+
+
+# ----------------------------------------------------------------------------- trial
+@pytest.fixture(scope="module")
+def cylinder():
+    from pacman_lab.objects import procedural_object
+    from pacman_lab.softhand_grasping.trial import ObjectModel
+
+    return ObjectModel.from_object(procedural_object("cylinder"))  # r 35 mm, h 120 mm, 0.4 kg
+
+
+def _side_pose(z=0.04, gap=0.005, r=0.035):
+    """Palm facing the cylinder's side at height z, fingers up (rotation 0 of the sampler)."""
+    return mesh_point_poses([r, 0.0, z], [1.0, 0.0, 0.0], n_rot=8, offset=gap)[0]
+
+
+def test_palm_on_cylinder_grasps_and_is_deterministic(cylinder):
+    from pacman_lab.softhand_grasping.trial import simulate_grasp
+
+    ph = PhysicsParams()
+    a = simulate_grasp(cylinder, _side_pose(), ph)
+    assert a.status == "stable", a
+    assert a.object_speed < ph.speed_tol and len(a.touching) >= 2
+    assert 0 < a.closure_index < 100
+    assert a.net_force >= 0 and a.net_force_fingers >= 0
+    b = simulate_grasp(cylinder, _side_pose(), ph)
+    assert a.q_final == b.q_final and a.object_pose_final == b.object_pose_final
+
+
+def test_palm_10cm_away_does_not_grasp(cylinder):
+    from pacman_lab.softhand_grasping.trial import simulate_grasp
+
+    out = simulate_grasp(cylinder, _side_pose(gap=0.105), PhysicsParams())
+    assert not out.stable and out.status == "out_of_reach"
+    assert out.object_speed > 1.0  # it fell when the support went away
+
+
+def test_start_interpenetration_is_detected(cylinder):
+    from pacman_lab.softhand_grasping.trial import simulate_grasp
+
+    inside = _side_pose(gap=-0.02)  # palm surface 2 cm inside the cylinder
+    out = simulate_grasp(cylinder, inside, PhysicsParams())
+    assert out.status == "interpenetration" and out.penetration > 0.005
+    assert out.sim_time < 0.01  # skipped after the first step
+    ok = simulate_grasp(cylinder, _side_pose(gap=0.02), PhysicsParams())
+    assert ok.status != "interpenetration" and ok.penetration <= PhysicsParams().penetration_tol
+
+
+# ----------------------------------------------------------------------------- chapter
+def _tiny() -> Params:
+    return Params(objects=("cylinder",), n_points=2, n_rot=2, max_clouds=1, neighbours_choose=1,
+                  sph_radii=(0.09,), sph_n_az=2, sph_n_el=1, sph_n_rot=1, sph_objects=("cylinder",),
+                  sens_object="cylinder", sens_friction=(1.0,), sens_eta=(3.0,), sens_postures=1, seed=3,
+                  physics=PhysicsParams(phase1=2.0, phase2=0.5, ramp=1.0), workers=1)
+
+
+def test_chapter_pipeline_traceable_and_resumable(tmp_path):
+    params = _tiny()
+    res = run(params, out=tmp_path, progress=False)
+    d = json.loads(json.dumps(res.to_dict()))  # JSON-serialisable
+    t1 = d["table1"]["cylinder"]
+    recs = res.records
+    # every metric is traceable to trial records
+    st = [r for r in recs if r["inputs"]["stage"] in ("points", "cloud") and r.get("outcome") == "stable"]
+    assert t1["successful_postures"] == len(st) == len(res.trace("cylinder", "successful_postures"))
+    assert t1["successful_points"] == len({r["inputs"]["point"] for r in st})
+    assert t1["trials"] == len([r for r in recs if r["inputs"]["stage"] in ("points", "cloud")])
+    if st:
+        ci = [r["metrics"]["closure_index"] for r in st]
+        assert d["table2"]["cylinder"]["closure_index"] == [min(ci), max(ci)]
+    assert sum(v for k, v in d["spherical"]["cylinder"].items() if k != "trials") == d["spherical"]["cylinder"]["trials"]
+    checks = res.checks("fast")
+    assert all(checks.values()), checks
+    assert set(res.tables()) and res.discussion()
+    # resume: drop the last record of a cache (an interrupted batch) and rerun
+    cache = tmp_path / "a1_main.jsonl"
+    lines = cache.read_text().splitlines()
+    cache.write_text("\n".join(lines[:-1]) + "\n")
+    res2 = run(params, out=tmp_path, progress=False)
+    assert [r["key"] for r in res2.records] == [r["key"] for r in recs]
+    assert res2.table1() == res.table1()
+    assert len(cache.read_text().splitlines()) == len(lines)
+
+
+def test_params_paper_and_fast():
+    from pacman_lab.core.paper_values import A1
+
+    p, f = Params.paper(), Params.fast()
+    pr = A1["protocol"]
+    assert p.n_points * p.n_rot == pr["first_stage_trials"].value == 400
+    assert (p.neighbours_k, p.neighbours_choose, p.palm_offset) == (
+        pr["neighbours_considered"].value, pr["neighbours_chosen"].value, pr["palm_offset"].value)
+    assert p.physics.phase1 == pr["phase1_duration"].value and p.physics.phase2 == pr["phase2_duration"].value
+    assert set(p.objects) == set(A1["objects"])
+    # fast: the same knobs, smaller counts and horizons
+    assert f.n_points * f.n_rot < 400 and f.physics.duration < p.physics.duration
+    assert type(f) is type(p) and f.seed == p.seed
