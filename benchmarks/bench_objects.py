@@ -98,7 +98,7 @@ def sim_speed(obj, hulls: list, steps: int = 500) -> float:
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--objects", default="cup,pot,kettle,plate")
-    ap.add_argument("--thresholds", default="0.1,0.2")
+    ap.add_argument("--thresholds", default="0.1,0.2", help='comma list; "hull" = one convex hull (baseline)')
     ap.add_argument("--export", action="store_true")
     ap.add_argument("--no-sim", action="store_true")
     ap.add_argument("--merge-log", action="append", default=[],
@@ -115,23 +115,29 @@ def main() -> None:
                 results["runs"].append(r)
     for name in args.objects.split(","):
         obj = load_object(name, source="scan")
-        for thr in (float(t) for t in args.thresholds.split(",")):
-            params = replace(DEFAULT_PARAMS, threshold=thr)
-            m = obj._scan_mesh_m
-            parts, meta = decompose(m.vertices, m.faces, params, key=obj.sha256)
-            hulls = hull_parts(parts)
-            for h in hulls:
-                h.apply_transform(obj.scan_to_object)
-            prev = next((r for r in results["runs"] if (r["object"], r["params"]) == (name, asdict(params))), None)
+        for thr in args.thresholds.split(","):
+            if thr == "hull":  # baseline: one convex hull of the whole scan
+                params = {"threshold": "hull"}
+                hulls = [obj.mesh.convex_hull]
+                meta = {"n_parts": 1, "seconds": 0.0}
+            else:
+                params = replace(DEFAULT_PARAMS, threshold=float(thr))
+                m = obj._scan_mesh_m
+                parts, meta = decompose(m.vertices, m.faces, params, key=obj.sha256)
+                hulls = hull_parts(parts)
+                for h in hulls:
+                    h.apply_transform(obj.scan_to_object)
+                params = asdict(params)
+            prev = next((r for r in results["runs"] if (r["object"], r["params"]) == (name, params)), None)
             if prev is not None and "scan_to_parts_mm" in prev and prev["n_parts"] == meta["n_parts"]:
                 rec = prev  # measured before on this decomposition: only add what is missing
             else:
-                rec = {"object": name, "params": asdict(params), "n_parts": meta["n_parts"],
+                rec = {"object": name, "params": params, "n_parts": meta["n_parts"],
                        "coacd_seconds": meta["seconds"], **shape_error(obj, hulls)}
             if not args.no_sim and "sim_steps_per_s" not in rec:
                 rec["sim_steps_per_s"] = sim_speed(obj, hulls)
             print(json.dumps(rec), flush=True)
-            results["runs"] = [r for r in results["runs"] if (r["object"], r["params"]) != (name, asdict(params))]
+            results["runs"] = [r for r in results["runs"] if (r["object"], r["params"]) != (name, params)]
             results["runs"].append(rec)
             out.write_text(json.dumps(results, indent=1))
         if args.export:

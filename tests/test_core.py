@@ -93,3 +93,15 @@ def test_chapters_registry():
     with pytest.raises(KeyError, match="unknown chapter 'nope'"):
         by_name("nope")
     assert len({c.notebook for c in CHAPTERS}) == len(CHAPTERS)
+
+
+def test_checks_split_invariants_from_claims():
+    from pacman_lab.core.report import assert_checks, split_checks
+
+    checks = {"energy conserved": True, "claim_mvbb_beats_old": False}
+    inv, claims = split_checks(checks)
+    assert inv == {"energy conserved": True} and claims == {"claim_mvbb_beats_old": False}
+    md = assert_checks(checks)
+    assert "does not hold here: claim_mvbb_beats_old" in md
+    with pytest.raises(AssertionError, match="invariants that do not hold: energy conserved"):
+        assert_checks({"energy conserved": False, "claim_x": True})

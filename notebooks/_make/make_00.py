@@ -90,13 +90,12 @@ show_html(results.scenes()["dlr_hit"])
 """),
     md("## Beside the paper, and the checks"),
     code("""
+from pacman_lab.core.report import assert_checks
 from pacman_lab.core.tables import comparison_table
 
 display(Markdown(comparison_table(results.comparisons())))
 display(Markdown(results.discussion()))
-checks = results.checks(MODE)
-display(Markdown("\\n".join(f"- {'✅' if ok else '❌'} {name}" for name, ok in checks.items())))
-assert all(checks.values()), checks
+display(Markdown(assert_checks(results.checks(MODE))))
 """),
     md("## Provenance"),
     code("""

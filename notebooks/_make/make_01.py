@@ -148,9 +148,9 @@ Invariants in fast mode (trials finished, free closure at q*, stable grasps slow
 every table entry recomputed from the trial records); the paper's claims in paper mode.
 """),
     code("""
-checks = results.checks(MODE)
-display(Markdown("\\n".join(f"- {'OK' if v else 'FAILED'}: {k}" for k, v in checks.items())))
-assert all(checks.values()), checks
+from pacman_lab.core.report import assert_checks
+
+display(Markdown(assert_checks(results.checks(MODE))))
 """),
     md("""
 ## Provenance

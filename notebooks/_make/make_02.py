@@ -132,9 +132,9 @@ every candidate collision-free and simulated, trials finished); the paper's clai
 extremity).
 """),
     code("""
-checks = results.checks(MODE)
-display(Markdown("\\n".join(f"- {'OK' if v else 'FAILED'}: {k}" for k, v in checks.items())))
-assert all(checks.values()), checks
+from pacman_lab.core.report import assert_checks
+
+display(Markdown(assert_checks(results.checks(MODE))))
 """),
     md("""
 ## Provenance

@@ -142,9 +142,9 @@ path, non-increasing RRT* cost, rho growing with epsilon, biased above uniform, 
 than open loop); the paper's claims in paper mode.
 """),
     code("""
-checks = results.checks(MODE)
-display(Markdown("\\n".join(f"- {'OK' if v else 'FAILED'}: {k}" for k, v in checks.items())))
-assert all(checks.values()), checks
+from pacman_lab.core.report import assert_checks
+
+display(Markdown(assert_checks(results.checks(MODE))))
 """),
     md("""
 ## Provenance

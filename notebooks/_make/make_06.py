@@ -149,11 +149,9 @@ plans, a measured execution). Paper mode adds the paper's claims, including that
 ends within 2 cm and 10 deg of the target.
 """),
     code("""
-checks = results.checks(MODE)
-checks
-"""),
-    code("""
-assert all(checks.values()), {k: v for k, v in checks.items() if not v}
+from pacman_lab.core.report import assert_checks
+
+display(Markdown(assert_checks(results.checks(MODE))))
 """),
     md("""
 ## Provenance

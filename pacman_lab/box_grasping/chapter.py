@@ -60,6 +60,7 @@ class Params:
     n_candidates: int = 200  # Sec. III-A: 5 x 40 per object; spread evenly over the boxes found
     selection: str = "outermost"  # Sec. III: outermost box first ("largest" as an option)
     hand_offset: float = 0.005  # m, Sec. III: H 5 mm outside the box along -z
+    x_across_palm: bool = False  # hand frame: x_H along the fingers (A.1's frame) or across the palm
     alpha_max_deg: float = 90.0  # deg, scan limit of alpha_t (our choice)
     n_scan: int = 20  # scan steps for the collision-free ranges of x_t and alpha_t
     max_draws_per_box: int = 400  # draws before a box counts as unreachable
@@ -175,18 +176,20 @@ def plan_object(points: np.ndarray, params: Params, rng: np.random.Generator, n_
     cands = poses.generate_candidates(
         points, tree, rng, n_boxes=params.n_boxes, n_candidates=n_candidates, selection=params.selection,
         hand=HandBoxes.softhand(), offset=params.hand_offset, alpha_max=math.radians(params.alpha_max_deg),
-        n_scan=params.n_scan, max_draws=params.max_draws_per_box)
+        n_scan=params.n_scan, max_draws=params.max_draws_per_box,
+        H_in_palm=poses.H_IN_PALM_ACROSS if params.x_across_palm else poses.H_IN_PALM)
     return tree, cands
 
 
-def _rejected_poses(points, cand: poses.BoxCandidates, rng, n: int, hand: HandBoxes) -> list[np.ndarray]:
+def _rejected_poses(points, cand: poses.BoxCandidates, rng, n: int, hand: HandBoxes,
+                    H_in_palm: np.ndarray = poses.H_IN_PALM) -> list[np.ndarray]:
     """Up to ``n`` draws from the box's full variation rectangle that the 6-box check rejects."""
     half = float(cand.box.extents[cand.alignment.x_axis]) / 2
     out, tries = [], 0
     while len(out) < n and tries < 50 * max(n, 1):
         tries += 1
         T = poses.palm_pose(poses.vary(cand.alignment.T_OH, cand.box, rng.uniform(-half, half),
-                                       rng.uniform(-np.pi / 2, np.pi / 2)))
+                                       rng.uniform(-np.pi / 2, np.pi / 2)), H_in_palm)
         if hand.collides(points, T):
             out.append(T)
     return out
@@ -233,7 +236,8 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> "Resu
         g = make_rng(params.seed, "a2", obj, "crosscheck")
         per = _n_per_box(params.crosscheck_rejected, max(1, len(cands)))
         for c, n in zip(cands, per):
-            for k, T in enumerate(_rejected_poses(pts, c, g, n, hand)):
+            H = poses.H_IN_PALM_ACROSS if params.x_across_palm else poses.H_IN_PALM
+            for k, T in enumerate(_rejected_poses(pts, c, g, n, hand, H)):
                 t0_inputs.append(_trial_input(obj, to_grasp_frame(T), ph_t0, method="t0_rejected", cloud="full",
                                               box=c.box_index, pose=k))
         # A.1 baseline: its own sampler, same trial and physics
@@ -461,13 +465,13 @@ class Results:
         }
         if mode == "paper":
             a1, mv = [sh[o]["a1"]["share"] for o in self.params.objects], [sh[o]["mvbb"]["share"] for o in self.params.objects]
-            c["A.2 Table I: MVBB beats the A.1 method on every object"] = all(
+            c["claim: A.2 Table I: MVBB beats the A.1 method on every object"] = all(
                 m is not None and a is not None and m > a for a, m in zip(a1, mv))
-            c["A.2 Sec. IV: no MVBB trial starts in collision"] = sum(
+            c["claim: A.2 Sec. IV: no MVBB trial starts in collision"] = sum(
                 sh[o]["mvbb"]["outcomes"].get("interpenetration", 0) for o in self.params.objects) == 0
             ko = self.kettle_outermost()
             if ko is not None:
-                c["A.2 Sec. IV: the kettle's outermost box is an extremity (handle/spout: top 20 % or outer 20 %)"] = (
+                c["claim: A.2 Sec. IV: the kettle's outermost box is an extremity (handle/spout: top 20 % or outer 20 %)"] = (
                     ko["height_ratio"] > 0.8 or ko["radial_ratio"] > 0.8)
         return c
 
@@ -518,10 +522,12 @@ class Results:
                  "but omit the mount behind the palm).")
         L.append("- **Where we differ from the paper.** Algorithm 2 compares a1 + a2 across faces; we compare it "
                  "relative to each face's own bounding area (the literal version favours the smallest face, on "
-                 "which every split of a filled projection ties). The hand frame's x axis lies across the palm so "
-                 "that the fingers wrap the box's longest side; rule 2's reference is the top-down approach -z_O. "
+                 "which every split of a filled projection ties). The hand frame H is A.1's palm contact frame "
+                 "(x along the fingers, z the palm normal), "
+                 + ("here with x across the palm (``x_across_palm``); " if p.x_across_palm else "")
+                 + "rule 2's reference is the top-down approach -z_O. "
                  "The simulator is SAPIEN/PhysX with A.1's physics, not ADAMS.")
         if p.n_candidates < 200:
-            L.append(f"- Fast mode: {p.n_candidates} MVBB candidates and {p.a1_points * p.a1_rot} A.1 postures per "
-                     "object; the shares are not comparable with the paper's.")
+            L.append(f"- Reduced counts: {p.n_candidates} MVBB candidates and {p.a1_points * p.a1_rot} A.1 postures "
+                     "per object (the paper: 200); the shares carry a large sampling error.")
         return "\n".join(L)

@@ -5,13 +5,13 @@ Frames
 * Object frame O (Sec. III): z normal to the object's base, origin where the middle axis meets
   the base plane (``pacman_lab.objects`` delivers meshes in this frame); the reference "z axis"
   of the rules below is O's z.
-* Hand frame H: origin and z_H those of A.1's palm contact frame (on the palm surface, near
-  the knuckles), z_H the approach direction (the
-  outward palm normal, pointing into the box), x_H across the palm (the index-little line, so
-  the fingers wrap around the box's longest side as around a handle), y_H = z_H x x_H along
-  the fingers. In the SoftHand palm frame (+x palm normal, +y thumb, +z fingers) this is
-  ``H_IN_PALM``. (A.1's grasp frame has x along the fingers: ``H_IN_PALM_FINGERS_X`` applies
-  the rules to that frame instead, via the ``H_in_palm`` argument.)
+* Hand frame H: A.1's palm contact frame (``GRASP_FRAME_IN_PALM``, so both chapters use one
+  hand frame): origin on the palm surface near the knuckles, z_H the approach direction (the
+  outward palm normal, pointing into the box), x_H along the fingers, y_H = z_H x x_H. In the
+  SoftHand palm frame (+x palm normal, +y thumb, +z fingers) this is ``H_IN_PALM``.
+  ``H_IN_PALM_ACROSS`` (x_H across the palm, the fingers wrapping the box's longest side as
+  around a handle) is the alternative, via the ``H_in_palm`` argument; on the chapter's
+  objects it gave fewer stable grasps (see the chapter report).
 
 Alignment (Sec. III, rules 1-3)
 -------------------------------
@@ -61,10 +61,11 @@ def _h_in_palm(x_along_fingers: bool) -> np.ndarray:
     return T
 
 
-#: H in the palm frame: x_H = +y_palm (across the palm), y_H = +z_palm, z_H = +x_palm.
-H_IN_PALM = _h_in_palm(False)
-#: A.1's convention: x_H along the fingers (= ``GRASP_FRAME_IN_PALM``).
-H_IN_PALM_FINGERS_X = _h_in_palm(True)
+#: H in the palm frame, A.1's convention (= ``GRASP_FRAME_IN_PALM``): x_H = +z_palm along the
+#: fingers, y_H = -y_palm, z_H = +x_palm the outward palm normal. The default.
+H_IN_PALM = _h_in_palm(True)
+#: The alternative: x_H = +y_palm across the palm, y_H = +z_palm, z_H = +x_palm.
+H_IN_PALM_ACROSS = _h_in_palm(False)
 
 
 def order_boxes(tree: BoxTree, selection: str = "outermost", centroid: np.ndarray | None = None) -> list[int]:

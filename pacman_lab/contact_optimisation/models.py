@@ -185,8 +185,8 @@ class PenaltyParams:
     f_hat: float = 5.0  # N, calibration force hat f_N
     g_hat: float = -8e-3  # m, penetration at hat f_N (negative gap, hat g_N): a soft fingertip/pad
     c1: float = 400.0  # 1/m, funnel growth rate (eq. 5)
-    c2: float = -0.01  # m, funnel shift (eq. 5)
-    c3: float = 5e-3  # m/s, residual admissible sliding velocity in contact (eq. 5)
+    c2: float = -0.02  # m, funnel shift (eq. 5)
+    c3: float = 1e-3  # m/s, residual admissible sliding velocity in contact (eq. 5)
 
 
 def normal_force(g_n, f_n0, f_hat, g_hat, z_cap=12.0):
@@ -233,6 +233,7 @@ class PenaltyModel:
     fingers: Sequence[Finger]
     edges: Sequence[Edge]
     gravity: tuple[float, float] = (0.0, -9.81)  # m/s^2
+    env_funnel: tuple[float, float, float] | None = None  # (c1, c2, c3) fixed for environment contacts
 
     @property
     def n_fingers(self) -> int:
@@ -322,7 +323,12 @@ class PenaltyModel:
         ineq = []
         for i, (g, n, t, p, slip) in enumerate(self.contacts(xbar)):
             eq.append(fn[i] - normal_force(g, f_n0, f_hat, g_hat))
-            b = funnel_bound(g, c1, c2, c3) + self.funnel_slack(u)[i]
+            if i >= self.n_fingers and self.env_funnel is not None:
+                # environment contacts: the calibrated funnel from the first homotopy stage, so that
+                # the environment's (free) friction can never act as an actuator through slip
+                b = funnel_bound(g, *self.env_funnel) + self.funnel_slack(u)[i]
+            else:
+                b = funnel_bound(g, c1, c2, c3) + self.funnel_slack(u)[i]
             ineq += [b - slip, b + slip]
         return ca.vertcat(*eq), ca.vertcat(*ineq)
 

@@ -7,8 +7,8 @@ same contact model is integrated forward *one step at a time* with a separate Ne
 * penalty model: replayed finger accelerations a_k and friction utilisations sigma_k; the normal
   forces are recomputed from eq. 7 at each midpoint, x_k+1 solved from eq. 6 by Newton;
 * time stepping: replayed hand velocities v_H,k+1; the object's (q, v) and the impulses
-  (lambda_N, lambda_T, gamma) of each step solved from eq. 8a-b with the complementarity of 9a-c
-  written as Fischer-Burmeister equations phi(a, b) = a + b - sqrt(a^2 + b^2) = 0 (a square system).
+  (lambda_N, lambda_T, gamma) of each step solved from eq. 8a-b and 9a-c as one small
+  complementarity problem per step (minimum of the complementarity gap, zero when exact).
 """
 from __future__ import annotations
 
@@ -54,10 +54,11 @@ class Resim:
     drift_pos: float  # m, max |p_sim - p_opt|
     drift_angle: float  # rad, max |theta_sim - theta_opt|
     drift_pos_final: float  # m
+    one_step_pos: float = float("nan")  # m, max local defect of one forward step from the optimised state
 
     def to_dict(self) -> dict:
         return {"drift_pos": self.drift_pos, "drift_angle": self.drift_angle, "drift_pos_final": self.drift_pos_final,
-                "step_residual": self.step_residual}
+                "step_residual": self.step_residual, "one_step_pos": self.one_step_pos}
 
 
 def _drift(t, q_opt, q_sim, res):
@@ -121,15 +122,20 @@ def resimulate_penalty(model: PenaltyModel, prob: MultiStageProblem, W: np.ndarr
     xk = X[:, 0].copy()
     sim = [xk.copy()]
     worst = 0.0
+    one_step = 0.0  # local defect: one forward step from the optimised x_k vs the optimised x_k+1
     for k in range(prob.N):
         uk = U[:, k]
+        zl, _, _ = _newton(lambda z: R(z, X[:, k], uk), lambda z: J(z, X[:, k], uk), X[:, k])
+        one_step = max(one_step, float(np.abs(zl[:2] - X[:2, k + 1]).max()))
         z, nr, _ = _newton(lambda z: R(z, xk, uk), lambda z: J(z, xk, uk), xk)
         worst = max(worst, nr)
         xk = z
         sim.append(xk.copy())
     sim = np.array(sim)
     t = np.arange(prob.N + 1) * h
-    return _drift(t, X[:3].T, sim[:, :3], worst)
+    out = _drift(t, X[:3].T, sim[:, :3], worst)
+    out.one_step_pos = one_step
+    return out
 
 
 # ------------------------------------------------------------------------------------ time stepping
@@ -184,51 +190,58 @@ def ts_residuals(model, prob, W, p, lam_ref: float, L_ref=0.01, v_ref=0.1) -> di
 
 
 def resimulate_ts(model: TimeSteppingModel, prob: MultiStageProblem, W: np.ndarray, p: np.ndarray, lam_ref: float,
-                  L_ref=0.01, v_ref=0.1, delta=1e-10) -> Resim:
-    """Forward time stepping with the hand velocities replayed (Fischer-Burmeister Newton per step)."""
+                  L_ref=0.01, v_ref=0.1) -> Resim:
+    """Forward time stepping with the hand velocities replayed.
+
+    Each step is its own small problem in z = [q_O, v_O, lambda_N, lambda_T, gamma]_k+1: eq. 8a-b
+    (object rows) as equalities, a >= 0 and b >= 0 for every pair of 9a-c, and the complementarity
+    gap sum(a b) (scaled) minimised -- zero at an exact solution of the step's NCP. The step
+    residual reported is the largest remaining sum(a b).
+    """
     nq, c, h = model.nq, model.n_contacts, prob.h
-    (qk, vk, q1, v1, ln, lt, gm), eq8, A, B = _ts_pairs_function(model, h, p[0])
-    kinds = []
-    for i in range(c):
-        kinds += ["9a", "9b", "9b", "9c"]
-    sa = ca.DM([{"9a": lam_ref, "9b": lam_ref, "9c": v_ref}[k] for k in kinds])
-    sb = ca.DM([{"9a": L_ref, "9b": v_ref, "9c": lam_ref}[k] for k in kinds])
-    a, b = A / sa, B / sb
-    fb = a + b - ca.sqrt(a**2 + b**2 + delta)
-    # unknowns z = [q_O, v_O, lambda_N, lambda_T, gamma] (scaled impulses); hand q, v are given
-    z = ca.SX.sym("z", 6 + 4 * c)
-    qo, vo = z[0:3], z[3:6]
-    zl = z[6:]
-    subs_in = [q1[0:3], v1[0:3], ln, lt, gm]
-    subs_out = [qo, vo, zl[0:c] * lam_ref, zl[c : 3 * c] * lam_ref, zl[3 * c :] * v_ref]
-    eq8[3:6] = eq8[3:6] / lam_ref  # scale the momentum rows
-    Rz = ca.vertcat(eq8[0:3], eq8[3:6], fb)
-    Rz = ca.substitute([Rz], subs_in, subs_out)[0]
-    Jz = ca.jacobian(Rz, z)
-    R = ca.Function("R", [z, qk, vk, q1[3:], v1[3:]], [Rz])
-    # the hand rows of q1 are inputs: substitute q1 = [qo; qh1], v1 = [vo; vh1]
+    qk, vk = ca.SX.sym("qk", nq), ca.SX.sym("vk", nq)
     qh1, vh1 = ca.SX.sym("qh1", nq - 3), ca.SX.sym("vh1", nq - 3)
-    Rz2 = ca.substitute([Rz], [q1[3:], v1[3:]], [qh1, vh1])[0]
-    Jz2 = ca.substitute([Jz], [q1[3:], v1[3:]], [qh1, vh1])[0]
-    R = ca.Function("R", [z, qk, vk, qh1, vh1], [Rz2])
-    J = ca.Function("J", [z, qk, vk, qh1, vh1], [Jz2])
+    z = ca.SX.sym("z", 6 + 4 * c)
+    ln, lt, gm = z[6 : 6 + c] * lam_ref, z[6 + c : 6 + 3 * c] * lam_ref, z[6 + 3 * c :] * v_ref
+    q1, v1 = ca.vertcat(z[0:3], qh1), ca.vertcat(z[3:6], vh1)
+    eq8, pairs = model.step_residuals(qk, vk, q1, v1, ln, lt, gm, h, p[0])
+    scale = {"9a": (lam_ref, L_ref), "9b": (lam_ref, v_ref), "9c": (v_ref, lam_ref)}
+    B = ca.vertcat(*[b / scale[k][1] for k, _, b in pairs])
+    A = ca.vertcat(*[a / scale[k][0] for k, a, _ in pairs])
+    # object rows of 8a (first 3) and 8b (after the nq rows of 8a); the hand rows hold by replay
+    g = ca.vertcat(eq8[0:3] / (h * 0.01), eq8[nq : nq + 3] / lam_ref, B)
+    gap = ca.sum1(A * B)
+    par = ca.vertcat(qk, vk, qh1, vh1)
+    solver = ca.nlpsol("step", "ipopt", {"x": z, "p": par, "f": gap, "g": g},
+                       {"ipopt.print_level": 0, "print_time": False, "ipopt.tol": 1e-10,
+                        "ipopt.mu_strategy": "monotone", "ipopt.max_iter": 500})
+    ng = g.size1()
+    lbg = np.r_[np.zeros(6), np.zeros(ng - 6)]
+    ubg = np.r_[np.zeros(6), np.full(ng - 6, np.inf)]
+    lbx = np.r_[np.full(6, -np.inf), np.zeros(4 * c)]
     tr = ts_trajectories(model, prob, W, p)
     Q, V = tr["Q"], tr["V"]
-    q, v = Q[:, 0].copy(), V[:, 0].copy()
-    sim = [q[:3].copy()]
-    worst = 0.0
     lay = prob.layout
-    for k in range(prob.N):
-        qh, vh = Q[3:, k + 1], V[3:, k + 1]  # replayed hand (8a for the hand holds with these)
-        z0 = np.r_[Q[:3, k + 1], V[:3, k + 1], W[lay.slice("lam_n"), k] / lam_ref, W[lay.slice("lam_t"), k] / lam_ref,
+
+    def step(qs, vs, k, start_q):
+        qh, vh = Q[3:, k + 1], V[3:, k + 1]
+        z0 = np.r_[start_q, V[:3, k + 1], W[lay.slice("lam_n"), k] / lam_ref, W[lay.slice("lam_t"), k] / lam_ref,
                    W[lay.slice("gam"), k] / v_ref]
-        z0[:3] = q[:3] + h * V[:3, k + 1]  # start from the re-simulated state, not the optimised one
-        sol, nr, _ = _newton(lambda zz: R(zz, q, v, qh, vh), lambda zz: J(zz, q, v, qh, vh), z0)
-        worst = max(worst, nr)
-        q = np.r_[sol[0:3], qh]
-        v = np.r_[sol[3:6], vh]
+        r = solver(x0=z0, p=np.r_[qs, vs, qh, vh], lbx=lbx, lbg=lbg, ubg=ubg)
+        return np.array(r["x"]).ravel(), float(r["f"]), qh, vh
+
+    q, v = Q[:, 0].copy(), V[:, 0].copy()
+    sim, worst, one_step = [q[:3].copy()], 0.0, 0.0
+    for k in range(prob.N):
+        zl, _, _, _ = step(Q[:, k], V[:, k], k, Q[:3, k + 1])  # from the optimised state: local defect
+        one_step = max(one_step, float(np.abs(zl[:2] - Q[:2, k + 1]).max()))
+        zs, gap_k, qh, vh = step(q, v, k, q[:3] + h * v[:3])
+        worst = max(worst, gap_k)
+        q, v = np.r_[zs[0:3], qh], np.r_[zs[3:6], vh]
         sim.append(q[:3].copy())
-    return _drift(tr["t"], Q[:3].T, np.array(sim), worst)
+    out = _drift(tr["t"], Q[:3].T, np.array(sim), worst)
+    out.one_step_pos = one_step
+    return out
 
 
 # ------------------------------------------------------------------------------------ emergent behaviour

@@ -77,13 +77,16 @@ GEOMETRY: dict = {
     },
 }
 
-PENALTY_HOMOTOPY = [  # Sec. IV-C: open funnel first, then tightened to the calibrated model
-    PenaltyParams(c1=100.0, c2=-0.02, c3=10.0),
-    PenaltyParams(c1=200.0, c2=-0.015, c3=0.2),
-    PenaltyParams(c1=400.0, c2=-0.01, c3=0.03),
-    PenaltyParams(),  # final funnel: c3 = 5 mm/s
+PENALTY_HOMOTOPY = [  # Sec. IV-C: a wide, elastic funnel first, then closed to the calibrated model
+    PenaltyParams(c1=100.0, c2=-0.02, c3=10.0),  # funnel open: a first, frictionally unconstrained plan
+    PenaltyParams(c1=200.0, c2=-0.015, c3=0.03),
+    PenaltyParams(c1=400.0, c2=-0.01, c3=0.005),
+    PenaltyParams(),  # final funnel: c2 = -2 cm, c3 = 1 mm/s
 ]
-FUNNEL_PENALTY = [0.0, 1.0, 10.0, 100.0]  # exact-penalty weight of the funnel slack per homotopy stage
+# exact-penalty weight of the funnel slack per stage: the slack makes every stage feasible, the
+# final weight makes it (nearly) exact -- a cheap slack would turn the environment's friction into
+# an actuator (slip inside the funnel + a free f_T)
+FUNNEL_PENALTY = [0.0, 100.0, 1e3, 1e5]
 # time stepping, 9a-c: (eps, rho) per homotopy stage: relaxation a b <= eps and penalty rho * sum(a b)
 TS_HOMOTOPY = [(1e3, 1.0), (1e3, 10.0), (1e3, 100.0)]
 
@@ -225,7 +228,7 @@ def build_disk_env(N: int, lift_variant: bool = False) -> tuple[PenaltyModel, Mu
     ref[1] = (disk.radius + g_eq) / _C20 + np.abs(ref[0]) * _S20 / _C20
     ref_w = np.r_[ref_w[0], 0.0, 0.0]
     prob = _penalty_problem(spec.key, model, N, spec.T, mu, x0, ref, ref_w, w, force_w, x_lb, x_ub, u_lb, u_ub,
-                            terminal, [], 0.0, weight, {"spec": spec, "x0": x0, "guess_y_from_ref": True})
+                            terminal, [], 0.0, weight, {"spec": spec, "x0": x0})
     return model, prob
 
 

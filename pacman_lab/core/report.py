@@ -165,7 +165,7 @@ def write_report(out: Path, chapter: Any, params: Any, results: Any, duration_s:
     for name, table in results.tables().items():
         parts += [f"## {name}", "", table, ""]
     parts += ["## Where we differ and why", "", results.discussion(), "", "## Checks", "",
-              markdown_table(["check", "holds"], [(k, bool(v)) for k, v in checks.items()]), ""]
+              checks_markdown(checks), ""]
     if fig_names:
         parts += ["## Figures", ""] + [f"![{n}](figures/{n}.png)" for n in fig_names] + [""]
     if scene_names:
@@ -187,3 +187,29 @@ class Timer:
     def __exit__(self, *exc):
         self.seconds = time.perf_counter() - self._t0
         return False
+
+
+def split_checks(checks: dict[str, bool]) -> tuple[dict[str, bool], dict[str, bool]]:
+    """(invariants, claims): keys starting with ``claim`` are the paper's claims, checked and
+    reported but not required to hold; every other check is an invariant that must hold."""
+    claims = {k: bool(v) for k, v in checks.items() if k.lower().startswith("claim")}
+    return {k: bool(v) for k, v in checks.items() if k not in claims}, claims
+
+
+def checks_markdown(checks: dict[str, bool]) -> str:
+    """The checks as a markdown list: invariants first, then the paper's claims."""
+    inv, claims = split_checks(checks)
+    lines = ["**Invariants** (must hold):", ""] + [f"- {'✅' if v else '❌'} {k}" for k, v in inv.items()]
+    if claims:
+        lines += ["", "**The paper's claims** (checked, not assumed):", ""]
+        lines += [f"- {'✅ holds' if v else '✗ does not hold here'}: {k}" for k, v in claims.items()]
+    return "\n".join(lines)
+
+
+def assert_checks(checks: dict[str, bool]) -> str:
+    """Raise ``AssertionError`` naming every failed invariant; return :func:`checks_markdown`."""
+    inv, _ = split_checks(checks)
+    failed = [k for k, v in inv.items() if not v]
+    if failed:
+        raise AssertionError("invariants that do not hold: " + "; ".join(failed))
+    return checks_markdown(checks)

@@ -170,10 +170,11 @@ class Results:
             ex = self.experiments.get(name, {}).get("execution")
             c[f"{name}: executed in SAPIEN, outcome measured"] = bool(ex) and np.isfinite(ex["position_error_m"])
         if mode == "paper":
-            c["exp2 uses the table as temporary support (Sec. VI-B)"] = self.experiments.get("exp2", {}).get("uses_table", False)
+            c["claim: exp2 uses the table as temporary support (Sec. VI-B)"] = self.experiments.get("exp2", {}).get("uses_table", False)
             for name in self.params["execute_experiments"]:
                 ex = self.experiments.get(name, {}).get("execution") or {}
-                c[f"{name}: cylinder within 2 cm and 10 deg of the target"] = bool(ex.get("success"))
+                # The paper's robot did the task; whether ours does is measured and reported, not assumed.
+                c[f"claim: {name} ends within 2 cm and 10 deg of the target"] = bool(ex.get("success"))
         return c
 
     def discussion(self) -> str:

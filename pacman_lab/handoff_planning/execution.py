@@ -102,6 +102,36 @@ def densify(path: np.ndarray, max_step: float = 0.05) -> np.ndarray:
     return np.array(out)
 
 
+def time_scale(path: np.ndarray, v_max: float, a_max: float, dt: float):
+    """Yield (q, qdot) every ``dt`` along the polyline ``path`` with a trapezoidal speed profile
+    in the path parameter (the largest joint displacement): speed <= ``v_max`` rad/s and
+    acceleration <= ``a_max`` rad/s^2, at rest at both ends. A carried object feels the hand's
+    acceleration: a velocity step at the start of a move (the earlier constant-speed profile)
+    shook a fingertip grasp loose."""
+    path = np.asarray(path, float)
+    d = np.max(np.abs(np.diff(path, axis=0)), axis=1) if len(path) > 1 else np.zeros(0)
+    cum = np.concatenate([[0.0], np.cumsum(d)])
+    L = float(cum[-1])
+    if L <= 1e-12:
+        return
+    v = min(v_max, np.sqrt(a_max * L))  # triangular profile when the path is short
+    ta = v / a_max
+    T = L / v + ta
+    n = max(1, int(np.ceil(T / dt)))
+    for k in range(1, n + 1):
+        t = min(k * dt, T)
+        if t < ta:
+            sv, sd = 0.5 * a_max * t * t, a_max * t
+        elif t > T - ta:
+            sv, sd = L - 0.5 * a_max * (T - t) ** 2, a_max * (T - t)
+        else:
+            sv, sd = v * (t - ta / 2), v
+        j = int(np.clip(np.searchsorted(cum, sv, side="right") - 1, 0, len(d) - 1))
+        u = (sv - cum[j]) / d[j] if d[j] > 0 else 0.0
+        tangent = (path[j + 1] - path[j]) / d[j] if d[j] > 0 else np.zeros(path.shape[1])
+        yield path[j] + (path[j + 1] - path[j]) * min(u, 1.0), tangent * sd
+
+
 def _carry_fn(robot: VitoPlanner, holder: int, q_grasp: np.ndarray, T_obj_grasp: np.ndarray):
     """Object pose as a function of q when ``holder`` holds it rigidly (for collision checks)."""
     T_rel = np.linalg.inv(robot.kin.frame_pose(q_grasp, robot.palm_frame(holder))) @ T_obj_grasp
@@ -120,9 +150,17 @@ class Script:
         return {"segments": [s.to_dict() for s in self.segments], "plan_time": self.plan_time}
 
 
-def build_script(db: Snapshot, robot: VitoPlanner, cp: CartesianPlan, eta_close: float = 1.5, time_limit: float = 5.0,
-                 seed: int = 0) -> Script:
-    """Segments executing ``cp``; raises :class:`MotionPlanningError` if a motion is not found."""
+def build_script(db: Snapshot, robot: VitoPlanner, cp: CartesianPlan, eta_close: float | None = None,
+                 time_limit: float = 5.0, seed: int = 0) -> Script:
+    """Segments executing ``cp``; raises :class:`MotionPlanningError` if a motion is not found.
+
+    ``eta_close`` (Nm at the synergy coordinate, A.1 eq. 2): None takes the A.1 trial's
+    ``PhysicsParams.eta_max`` (3 Nm), the torque the database grasps were synthesised with; at
+    1.5 Nm the wrapped fingers keep almost no squeeze (A.1 physics notes) and the can slipped."""
+    if eta_close is None:
+        from pacman_lab.softhand_grasping.physics import PhysicsParams
+
+        eta_close = PhysicsParams().eta_max
     t0 = time.perf_counter()
     home = robot.home()
     q = home.copy()
@@ -131,8 +169,14 @@ def build_script(db: Snapshot, robot: VitoPlanner, cp: CartesianPlan, eta_close:
     carry = None
     segs: list[Segment] = []
 
+    floor_z = robot.table_z + robot.object_radius - 0.01  # lowest centre of a carried object
+
     def valid(q_, holding=(), moving=None):
         T = carry(q_) if carry is not None else T_obj
+        # a carried object stays above the table plane: beside the table the planner's scene
+        # has no floor, and RRT-Connect swung the can down to the floor (measured, exp2)
+        if carry is not None and T[2, 3] < floor_z:
+            return False
         return robot.collision_free(q_, T, holding=holding, moving=moving)
 
     def move(arm, q_goal, holding, kind="move"):
@@ -180,11 +224,28 @@ def build_script(db: Snapshot, robot: VitoPlanner, cp: CartesianPlan, eta_close:
         if giver is not None:
             segs.append(Segment("open", giver, eta=0.0, holder=recv, T_obj_expected=T_obj))
             gid = ex.step.src.g
-            q_back, ok = robot.ik(giver, palm_pose(db, gid, T_obj, 0), q)
             carry = None
             holder = recv
+            # straight Cartesian retreat to the grasp's approach start (IK waypoints): a
+            # joint-space line between the ends bowed the open fingers through the can
+            T_a = robot.kin.frame_pose(q, robot.palm_frame(giver))
+            T_b = palm_pose(db, gid, T_obj, 0)
+            hold_r = (recv,) if recv is not None else ()
+            wps, qq, ok = [q.copy()], q.copy(), True
+            for u in np.linspace(0.0, 1.0, 6)[1:]:
+                T_u = T_a.copy()
+                T_u[:3, 3] = (1 - u) * T_a[:3, 3] + u * T_b[:3, 3]
+                qq, ok = robot.ik(giver, T_u, qq, valid=lambda x: valid(x, hold_r, giver))
+                if not ok:
+                    break
+                wps.append(qq.copy())
+            if not ok:  # fall back to the joint-space line to an IK solution of the end
+                qq, ok = robot.ik(giver, T_b, q, valid=lambda x: valid(x, hold_r, giver))
+                wps = [q.copy(), qq.copy()]
             if ok:
-                straight(giver, q_back, "retreat")
+                path = densify(np.array(wps), 0.02)
+                segs.append(Segment("retreat", giver, path, holder=holder, T_obj_expected=T_obj))
+                q = path[-1].copy()
             q_goal = q.copy()
             q_goal[robot.arm_index[giver]] = home[robot.arm_index[giver]]
             move(giver, q_goal, holding=(recv,) if recv is not None else ())
@@ -198,14 +259,25 @@ def build_script(db: Snapshot, robot: VitoPlanner, cp: CartesianPlan, eta_close:
 # ------------------------------------------------------------------------------------------
 @dataclass
 class ExecParams:
-    dt: float = 1.0 / 250.0  # s
+    """Execution knobs. ``dt`` is the control period (arm targets); PhysX steps at
+    ``dt / ceil(dt / max_physics_dt)`` with the A.1 trial's solver settings, because the grasp
+    holds only there: the A.1 harness lost every cup grasp at 5 ms steps and kept them at 2 ms
+    with 20 position iterations (``softhand_grasping.physics``), and a 4 ms step with 10
+    iterations dropped the cylinder here on the first lift (measured, see ``execute``)."""
+
+    dt: float = 1.0 / 250.0  # s, control period
+    max_physics_dt: float = 1.0 / 500.0  # s
+    solver_position_iterations: int = 20
+    solver_velocity_iterations: int = 2
     joint_speed: float = 0.8  # rad/s, arm joint speed along a path
+    joint_accel: float = 1.0  # rad/s^2, arm joint acceleration (trapezoidal profile, ``time_scale``)
     close_time: float = 1.5  # s of synergy ramp for a closure
     settle_time: float = 0.3  # s after each segment
     arm_stiffness: float = 3000.0  # N m / rad (position-controlled LWR)
     arm_damping: float = 150.0
     friction: float = 1.0
     object_mass: float = 0.25  # kg
+    object_angular_damping: float = 1.0  # 1/s (rolling resistance, see ``_add_cylinder``)
     record_every: int = 25  # steps between animation frames
     slip_tol: float = 0.05  # m: monitor threshold on the object's deviation from the expected pose
 
@@ -223,12 +295,14 @@ class ExecResult:
     monitor_events: list = field(default_factory=list)
     object_track: list = field(default_factory=list)  # (t, x, y, z) per recorded frame
     html: str = ""
+    segment_log: list = field(default_factory=list)  # per segment: object position, deviation, touching links
 
     def to_dict(self):
         return {"T_final": self.T_final.tolist(), "position_error_m": self.position_error,
                 "angle_error_deg": float(np.rad2deg(self.angle_error)), "success": self.success,
                 "segments_done": self.segments_done, "segments_total": self.segments_total,
-                "sim_time_s": self.sim_time, "wall_time_s": self.wall_time, "monitor_events": self.monitor_events}
+                "sim_time_s": self.sim_time, "wall_time_s": self.wall_time, "monitor_events": self.monitor_events,
+                "segment_log": self.segment_log}
 
 
 def pose_error(T: np.ndarray, T_goal: np.ndarray, axis=(0.0, 0.0, 1.0)) -> tuple[float, float]:
@@ -250,6 +324,43 @@ def _from_sapien_pose(p) -> np.ndarray:
     return np.asarray(p.to_transformation_matrix(), float)
 
 
+CYLINDER_SECTIONS = 24  # sides of the prism that stands for the can (as the A.1 synthesis model)
+
+
+def _add_cylinder(scene, robot: VitoPlanner, params: ExecParams, T):
+    """The cylinder as a free rigid body moved by contact and friction only: a 24-sided convex
+    prism (the object model the grasps were synthesised on, ``experiment_db.
+    cylinder_object_model``), faces centred on the frame's +-x and +-y so that the lying can
+    rests on a face. An exact PhysX cylinder lying on the table rolled away on its own at
+    dt 2 ms / 20 iterations (measured: 1 cm in the first second, then 0.4 m/s; no rolling
+    resistance in PhysX); a prism on a face is a stable rest."""
+    import sapien
+
+    r, h, m = robot.object_radius, robot.object_height, params.object_mass
+    a = (np.arange(CYLINDER_SECTIONS) + 0.5) * 2 * np.pi / CYLINDER_SECTIONS
+    rc = r / np.cos(np.pi / CYLINDER_SECTIONS)  # circumradius: the faces sit at the can's radius
+    ring = np.column_stack([rc * np.cos(a), rc * np.sin(a)])
+    v = np.vstack([np.column_stack([ring, np.full(len(a), -h / 2)]),
+                   np.column_stack([ring, np.full(len(a), h / 2)])]).astype(np.float32)
+    mat = sapien.physx.PhysxMaterial(params.friction, params.friction, 0.0)
+    rb = sapien.physx.PhysxRigidDynamicComponent()
+    rb.attach(sapien.physx.PhysxCollisionShapeConvexMesh(v, np.ones(3, np.float32), mat))
+    Ixx = m * (3 * r**2 + h**2) / 12
+    # PhysX has no rolling resistance: a can set down with a little spin rolled off the table
+    # (measured, exp2: 0.6 m/s after the release). Angular damping 1/s stands for it; on the
+    # carried can it costs I w ~ 1e-3 Nm, nothing against the grip.
+    rb.set_angular_damping(params.object_angular_damping)
+    rb.set_mass(m)
+    rb.set_cmass_local_pose(sapien.Pose())
+    rb.set_inertia(np.array([Ixx, Ixx, m * r**2 / 2], np.float32))
+    ent = sapien.Entity()
+    ent.set_name("cylinder")
+    ent.add_component(rb)
+    ent.set_pose(_to_sapien_pose(T))
+    scene.add_entity(ent)
+    return ent
+
+
 def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(), record: bool = True,
             monitor: bool = True, perturb=None, debug: bool = False) -> ExecResult:
     """Run ``script`` in SAPIEN and measure where the cylinder ends.
@@ -258,11 +369,14 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
     import sapien
 
     from pacman_lab.robots.softhand import SoftHand, SynergyDrive
+    from pacman_lab.sim.contacts import contacts_between
     from pacman_lab.sim.scene import add_table, load_urdf, make_scene
 
     t_wall = time.perf_counter()
-    scene = make_scene(dt=params.dt, ground_z=0.0, static_friction=params.friction, dynamic_friction=params.friction,
-                       solver_position_iterations=10, solver_velocity_iterations=1)
+    n_sub = max(1, int(np.ceil(params.dt / params.max_physics_dt - 1e-9)))
+    scene = make_scene(dt=params.dt / n_sub, ground_z=0.0, static_friction=params.friction,
+                       dynamic_friction=params.friction, solver_position_iterations=params.solver_position_iterations,
+                       solver_velocity_iterations=params.solver_velocity_iterations)
     art = load_urdf(scene, robot.urdf, fix_root_link=True, name="vito")
     names = [j.get_name() for j in art.get_active_joints()]
     if names != robot.kin.joint_names:
@@ -282,20 +396,14 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
     for i in arm_idx:
         joints[i].set_drive_properties(params.arm_stiffness, params.arm_damping, 1e4, "force")
     hands = {e: SynergyDrive(SoftHand(SIDES[e]), art) for e in SIDES}
+    for h in hands.values():
+        h.apply(0.0)
     art.set_qpos(script.q0.astype(np.float32))
     for i in arm_idx:
         joints[i].set_drive_target(float(script.q0[i]))
     add_table(scene, size=(0.725, 1.05), top_z=robot.table_z, center_xy=TABLE_CENTRE, thickness=TABLE_THICKNESS,
               name="table")
-    # the cylinder: a free body, friction only
-    b = scene.create_actor_builder()
-    mat = sapien.physx.PhysxMaterial(params.friction, params.friction, 0.0)
-    b.add_cylinder_collision(sapien.Pose([0, 0, 0], [0.7071068, 0, 0.7071068, 0]), radius=robot.object_radius,
-                             half_length=robot.object_height / 2, material=mat)  # SAPIEN cylinders lie along x
-    Ixx = params.object_mass * (3 * robot.object_radius**2 + robot.object_height**2) / 12
-    b.set_mass_and_inertia(params.object_mass, sapien.Pose(), [Ixx, Ixx, params.object_mass * robot.object_radius**2 / 2])
-    b.set_initial_pose(_to_sapien_pose(script.T_start))
-    obj = b.build(name="cylinder")
+    obj = _add_cylinder(scene, robot, params, script.T_start)
 
     viz = None
     if record:
@@ -313,7 +421,10 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
     def step(n=1):
         nonlocal nstep
         for _ in range(n):
-            scene.step()
+            for _ in range(n_sub):
+                for h in hands.values():  # eta unchanged; refreshes the twin coupling (SynergyDrive.apply)
+                    h.apply(h.eta)
+                scene.step()
             nstep += 1
             if record and nstep % params.record_every == 0:
                 frames.append(viz.record_sapien_frame())
@@ -324,23 +435,21 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
     if debug:
         print("after settle", obj.get_pose().p, "start", script.T_start[:3, 3])
     events = []
+    seg_log = []
     done = 0
     for k, seg in enumerate(script.segments):
         if seg.path is not None:
-            for a, bq in zip(seg.path[:-1], seg.path[1:]):
-                n = max(1, int(np.ceil(np.max(np.abs(bq - a)) / params.joint_speed / params.dt)))
-                vel = (bq - a) / (n * params.dt)
-                for i in robot.arm_index[seg.arm]:  # feed-forward velocity: no lag from the damping
+            idx = robot.arm_index[seg.arm]
+            for qt, vel in time_scale(seg.path, params.joint_speed, params.joint_accel, params.dt):
+                for i in idx:  # position target + feed-forward velocity: no lag from the damping
+                    joints[i].set_drive_target(float(qt[i]))
                     joints[i].set_drive_velocity_target(float(vel[i]))
-                for j in range(1, n + 1):
-                    qt = a + (bq - a) * j / n
-                    for i in robot.arm_index[seg.arm]:
-                        joints[i].set_drive_target(float(qt[i]))
-                    step()
-                    if debug and nstep % 50 == 0:
-                        qn = np.asarray(art.get_qpos(), float)
-                        print(nstep, "obj", np.round(obj.get_pose().p, 3), "arm err", np.round(np.max(np.abs(qn[robot.arm_index[seg.arm]] - qt[robot.arm_index[seg.arm]])), 3),
-                              "hand q max", np.round(np.max(np.abs(qn[hands[seg.arm].index])), 2))
+                step()
+                if debug and nstep % 50 == 0:
+                    qn = np.asarray(art.get_qpos(), float)
+                    print(nstep, "obj", np.round(obj.get_pose().p, 3), "arm err", np.round(np.max(np.abs(qn[idx] - qt[idx])), 3),
+                          "hand q max", np.round(np.max(np.abs(qn[hands[seg.arm].index])), 2),
+                          "touching", sorted({c.a for c in contacts_between(scene, None, "cylinder")}))
         else:
             drive = hands[seg.arm]
             eta0 = float(drive.eta or 0.0)
@@ -355,8 +464,16 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
         if perturb is not None:
             perturb(k, scene, obj)
         done = k + 1
+        T_now = _from_sapien_pose(obj.get_pose())
+        touch = sorted({c.a for c in contacts_between(scene, lambda n: n.endswith("_link") and "hand" in n, "cylinder")})
+        seg_log.append({"segment": k, "kind": seg.kind, "arm": SIDES[seg.arm], "t": nstep * params.dt,
+                        "object_xyz": T_now[:3, 3].tolist(),
+                        "deviation_m": (float(np.linalg.norm(T_now[:3, 3] - seg.T_obj_expected[:3, 3]))
+                                        if seg.T_obj_expected is not None else None),
+                        "hand_links_touching": touch})
+        if debug:
+            print(seg_log[-1])
         if monitor and seg.T_obj_expected is not None:
-            T_now = _from_sapien_pose(obj.get_pose())
             dev = float(np.linalg.norm(T_now[:3, 3] - seg.T_obj_expected[:3, 3]))
             if dev > params.slip_tol:
                 events.append({"segment": k, "kind": seg.kind, "deviation_m": dev, "observed": T_now.tolist()})
@@ -368,4 +485,5 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
         viz.animate(frames, fps=1.0 / (params.dt * params.record_every))
         html = viz.to_html("A.6 handoff execution")
     return ExecResult(T_final, pe, ae, bool(pe <= 0.02 and ae <= np.deg2rad(10.0) and not events), done,
-                      len(script.segments), nstep * params.dt, time.perf_counter() - t_wall, events, track, html)
+                      len(script.segments), nstep * params.dt, time.perf_counter() - t_wall, events, track, html,
+                      seg_log)

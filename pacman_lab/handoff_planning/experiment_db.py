@@ -58,6 +58,26 @@ def _translate_z(dz: float) -> np.ndarray:
     return T
 
 
+# Object axis distance along the fingers from the palm origin (palm frame z) for a hand grasp.
+# builders.PALM_DEPTH (7.5 cm, "near the knuckles") puts the axis 2 cm *behind* the finger
+# bases (z 9.4-10.1 cm in MODEL-FACTS): closing fingers then meet the can with their tips
+# only and push it over. Measured with the A.1 harness (7 x 16 cm, 0.25 kg cylinder, palm
+# 5 mm off, default PhysicsParams), status at depth d:
+#   side: 7.5 ejected (tipped), 9.0 ejected, 10.5 ejected, 11.0-13.0 stable (drift 3.6-5.8
+#         cm while the fingers settle, synergy 10.9-11.6, 5 links touching), 14.0 dropped;
+#   top:  7.5 dropped, 10.0 dropped, 12.0 and 14.0 stable (drift 0.4-1.2 cm, 4-5 links).
+# So the can sits in front of the proximal phalanges, as in a human power grasp; we take the
+# middle of each stable band.
+GRASP_DEPTH = {"side": 0.12, "top": 0.13}  # m
+
+
+def _depth_shift(kind: str) -> np.ndarray:
+    """Palm-frame translation that moves the object axis from PALM_DEPTH to GRASP_DEPTH."""
+    S = np.eye(4)
+    S[2, 3] = -(GRASP_DEPTH[kind] - builders.PALM_DEPTH)
+    return S
+
+
 FLIP = builders.frame([1, 0, 0], [0, 0, -1], [0, 0, 0])  # the cylinder's end-over-end symmetry
 
 
@@ -85,7 +105,7 @@ def synthesise_grasp(kind: str, azimuth: float, physics=None) -> SynthesisResult
     from pacman_lab.softhand_grasping.trial import simulate_grasp
 
     sim_kind = "top" if kind == "bottom" else kind
-    T_palm = builders.hand_grasp_pose(sim_kind, azimuth)  # object-centre frame
+    T_palm = builders.hand_grasp_pose(sim_kind, azimuth) @ _depth_shift(sim_kind)  # object-centre frame
     base = _translate_z(CYLINDER_HEIGHT / 2)  # centre frame in the harness's base frame
     out = simulate_grasp(cylinder_object_model(), base @ T_palm @ GRASP_FRAME_IN_PALM, physics)
     T_obj = (np.asarray(out.object_pose_final, float) if out.object_pose_final else np.eye(4)) @ base
@@ -191,7 +211,8 @@ def experiment_snapshot(params: ExperimentDBParams = ExperimentDBParams(), synth
     for w, (name, yr) in WORKSPACES.items():
         s.workspaces[w] = Workspace(w, name, builders.workspace_polygon(yr, WS_X))
     s.adjacency = {(1, 2), (2, 3)}
-    s.reachability = {TABLE: {1, 2, 3}, LEFT: {1, 2}, RIGHT: {2, 3}}  # MODEL-FACTS, checked by IK in the chapter
+    # MODEL-FACTS; not re-derived (no capability map): the workspaces were placed where the IK succeeds
+    s.reachability = {TABLE: {1, 2, 3}, LEFT: {1, 2}, RIGHT: {2, 3}}
 
     if synth is None:
         synth = []
@@ -237,7 +258,11 @@ def experiment_snapshot(params: ExperimentDBParams = ExperimentDBParams(), synth
     shapes = {}
     for g, r in hand_ids.items():
         ee = s.grasps[g].end_effector_id
-        shapes[g] = (geo[ee].shapes(r.T_palm, geo[ee].finger_q(r.q_final)),  # closed at the final pose
+        # closed: the fingers of the trial around the object where the trial left it (the
+        # measured in-hand pose; a closing SoftHand pulls the can ~2.5 cm towards the palm, so
+        # the nominal palm pose would put the closed fingers where the object no longer is)
+        T_closed = np.linalg.inv(r.T_obj_in_palm) if r.stable else r.T_palm
+        shapes[g] = (geo[ee].shapes(T_closed, geo[ee].finger_q(r.q_final)),  # closed, final
                      geo[ee].shapes(r.T_palm, None),  # open at the final pose (arriving, before closing)
                      geo[ee].shapes(builders.pose_mat(s.grasps[g].ee_trajectory[0]), None))  # open, approach start
     for a in s.grasps.values():

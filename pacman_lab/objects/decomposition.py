@@ -12,8 +12,27 @@ file's sha256 (stable across machines, unlike a hash of transformed float vertic
 mesh the sha256 of its float64 vertices and int64 faces. Parts are stored in the coordinates of
 the mesh that was decomposed; callers transform them.
 
-Chosen settings (:data:`DEFAULT_PARAMS`): measured in ``benchmarks/bench_objects.py`` (shape
-error vs part count and time on the scans), see ``benchmarks/results/objects.json``.
+Chosen settings (:data:`DEFAULT_PARAMS`: coacd defaults except ``threshold=0.1``), measured with
+``benchmarks/bench_objects.py`` (``benchmarks/results/objects.json``). Distances in mm between the
+scan surface S and the boundary of the union of the parts P (S->P: mean / p95 / max; P->S: p95 /
+max, large where parts fill concavities); coacd wall time on a machine loaded ~10x (2 cores):
+
+=======  =========  =====  ===================  ===========  ======
+scan     threshold  parts  S->P mean/p95/max    P->S p95/max coacd s
+=======  =========  =====  ===================  ===========  ======
+cup      0.1        32     1.1 / 3.5 / 5.2      4.2 / 6.1    2431
+cup      0.2        12     1.6 / 4.6 / 8.2      6.2 / 11.7   1320
+cup      one hull   1      3.7 / 14.5 / 24.6    15.0 / 38.4  0
+pot      0.1        12     2.1 / 4.5 / 9.1      9.2 / 12.5   442
+plate    0.1        10     2.9 / 6.4 / 9.6      10.3 / 12.5  814
+kettle   0.1        49     1.8 / 3.6 / 10.6     9.6 / 13.2   1591
+kettle   one hull   1      6.9 / 29.9 / 50.0    27.6 / 38.6  0
+=======  =========  =====  ===================  ===========  ======
+
+0.2 nearly triples the cup's part count saving (32 -> 12) but its worst error (8-12 mm) is the
+size of the handle's opening, which the A.1/A.2 grasps use; 0.1 keeps every error below ~1 cm
+with 10-49 parts (STACK-NOTES: 34 parts run a hand closing at ~1,180 steps/s, the defaults'
+100-180 parts at ~450). coacd's default 0.05 was not run: 50-140 s per scan unloaded and more parts.
 """
 from __future__ import annotations
 

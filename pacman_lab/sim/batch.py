@@ -262,14 +262,17 @@ def _run_pool(trial_fn, todo, workers, max_abs, finish) -> None:
             while (queue or solo or inflight) and not broken:
                 # solo suspects run with nothing else in flight
                 while not broken and (queue or solo) and len(inflight) < workers:
-                    if solo:
-                        if inflight:
-                            break
-                        k, i = solo.popleft()
-                        inflight[pool.submit(_execute, trial_fn, k, i, max_abs)] = (k, i, True)
+                    alone = bool(solo)
+                    if alone and inflight:
                         break
-                    k, i = queue.popleft()
-                    inflight[pool.submit(_execute, trial_fn, k, i, max_abs)] = (k, i, False)
+                    k, i = (solo if alone else queue).popleft()
+                    try:
+                        inflight[pool.submit(_execute, trial_fn, k, i, max_abs)] = (k, i, alone)
+                    except cf.process.BrokenProcessPool:  # a worker died since the last wait
+                        (solo if alone else queue).appendleft((k, i))
+                        broken = True
+                    if alone:
+                        break
                 if not inflight:
                     continue
                 finished, _ = cf.wait(list(inflight), return_when=cf.FIRST_COMPLETED)

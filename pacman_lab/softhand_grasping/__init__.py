@@ -410,11 +410,11 @@ class Results:
             sph = self.spherical_counts()
             tot = sum(v["trials"] for v in sph.values())
             bad = sum(v["interpenetration"] + v["out_of_reach"] + v["ejected"] for v in sph.values())
-            c["A.1 Sec. V: most spherical-strategy starts interpenetrate, are out of reach or eject"] = tot > 0 and bad / tot > 0.5
-            c["A.1 Sec. V: the mesh-point strategy finds stable grasps on every object"] = all(
+            c["claim: A.1 Sec. V: most spherical-strategy starts interpenetrate, are out of reach or eject"] = tot > 0 and bad / tot > 0.5
+            c["claim: A.1 Sec. V: the mesh-point strategy finds stable grasps on every object"] = all(
                 t1[o]["successful_postures"] > 0 for o in self.params.objects)
             rate1 = sum(t1[o]["successful_postures"] for o in self.params.objects)
-            c["A.1 Sec. V: neighbourhoods of successful points are richer than random points"] = all(
+            c["claim: A.1 Sec. V: neighbourhoods of successful points are richer than random points"] = all(
                 (t1[o]["best_cloud"] / max(1, t1[o]["best_cloud_tested"])) >= t1[o]["stage1_success_rate"]
                 for o in self.params.objects if t1[o]["clouds"] > 0) and rate1 > 0
         return c
