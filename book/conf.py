@@ -2,10 +2,13 @@
 project = "pacman-lab"
 author = "pacman-lab developers"
 copyright = "2026, pacman-lab developers; PaCMan DR 4.2 (2015) by the PaCMan consortium"
-extensions = ["myst_nb", "sphinx_mathjax_offline"]
+# MathJax from the installed package, not a CDN (the module name has dashes).
+extensions = ["myst_nb", "sphinx.ext.mathjax", "sphinx-mathjax-offline"]
 # Notebooks arrive executed (book/build.py or make test); the book never runs them itself.
 nb_execution_mode = "off"
 nb_output_stderr = "remove"
+# Markdown outputs (our tables) are parsed as MyST, which has tables; commonmark has none.
+nb_render_markdown_format = "myst"
 myst_enable_extensions = ["dollarmath", "amsmath"]
 html_theme = "sphinx_book_theme"
 html_title = "pacman-lab: DR 4.2, runnable"

@@ -28,7 +28,7 @@ from IPython.display import Markdown, display
 from pacman_lab import tour
 from pacman_lab.core import modes
 from pacman_lab.core.report import provenance, provenance_markdown
-from pacman_lab.viz import show_html
+from pacman_lab.viz import notebook_figures, show_html
 """),
     code("""
 MODE = modes.current_mode()
@@ -60,7 +60,7 @@ to q* = E^-1 R^T eta, clipped at the joint limits. Each soft-rolling joint is tw
 joints with the same multiplier; their difference is the twin residual.
 """),
     code("""
-figs = results.figures()
+figs = notebook_figures(results)
 figs["fig7_free_closure"]
 """),
     code("""

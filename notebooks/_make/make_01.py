@@ -31,7 +31,7 @@ from IPython.display import Markdown, display
 from pacman_lab.core import modes
 from pacman_lab.core.report import provenance, provenance_markdown
 from pacman_lab.softhand_grasping import Params, PhysicsParams, run
-from pacman_lab.viz import show_html
+from pacman_lab.viz import notebook_figures, show_html
 """),
     code("""
 from pacman_lab.core import modes
@@ -69,7 +69,7 @@ With no object, the joints settle at q* = E^-1 R^T eta, clipped at the mechanica
 Left: the 19 primary joint angles against time (dotted: q*); right: the final posture.
 """),
     code("""
-figs = results.figures()
+figs = notebook_figures(results)
 figs["torque_curve"]
 """),
     code("""

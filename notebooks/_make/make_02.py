@@ -35,7 +35,7 @@ from pacman_lab.box_grasping import Params, run
 from pacman_lab.core import modes
 from pacman_lab.core.report import provenance, provenance_markdown
 from pacman_lab.core.tables import comparison_table
-from pacman_lab.viz import show_html
+from pacman_lab.viz import notebook_figures, show_html
 """),
     code("""
 from pacman_lab.core import modes
@@ -56,7 +56,7 @@ variant. Trials go through the resumable batch runner (`out` keeps the caches).
 out = modes.output_dir("box_grasping", MODE)
 results = run(params, out=out, progress=True)
 tables = results.tables()
-figs = results.figures()
+figs = notebook_figures(results)
 """),
     md("""
 ## Sec. II: fit-and-split decomposition (Fig. 2 analogue)

@@ -32,7 +32,7 @@ from pacman_lab.core import modes
 from pacman_lab.core.report import provenance, provenance_markdown
 from pacman_lab.soft_rrt import Params, run
 from pacman_lab.soft_rrt.chapter import equilibrium_example
-from pacman_lab.viz import show_html
+from pacman_lab.viz import notebook_figures, show_html
 """),
     code("""
 from pacman_lab.core import modes
@@ -71,7 +71,7 @@ the SAPIEN execution.
     code("""
 out = modes.output_dir("soft_rrt", MODE)
 results = run(params, out=out, progress=True)
-figs = results.figures()
+figs = notebook_figures(results)
 tables = results.tables()
 """),
     md("""

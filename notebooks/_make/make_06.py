@@ -36,7 +36,7 @@ from pacman_lab.core import modes
 from pacman_lab.core.report import provenance, provenance_markdown
 from pacman_lab.core.tables import comparison_table
 from pacman_lab.handoff_planning import Params, run
-from pacman_lab.viz import show_html
+from pacman_lab.viz import notebook_figures, show_html
 """),
     code("""
 from pacman_lab.core import modes
@@ -55,7 +55,8 @@ end-effectors do not collide), plans Experiments 1 and 2 with IK, computes the j
 trajectories and runs them in SAPIEN.
 """),
     code("""
-results = run(params, out=None, progress=True)
+results = run(params, out=modes.output_dir("handoff_planning", MODE), progress=True)
+figs = notebook_figures(results)
 """),
     md("""
 ## The example database and its graph (Sec. III-IV-A, Figs 4-5)
@@ -70,7 +71,7 @@ grasp inside one workspace (type 2, weight 2).
 results.fig4["db_counts"]
 """),
     code("""
-results.figures()["fig5_graph"]
+figs["fig5_graph"]
 """),
     md("""
 ## Dijkstra on the Fig. 4 graph (Sec. IV-C, Figs 7-8)
@@ -83,10 +84,10 @@ Each plan is replayed against an independent uniform-cost search (every prefix o
 """),
     code("""
 display(Markdown(results.tables()["fig4_plans"]))
-results.figures()["fig7_plan"]
+figs["fig7_plan"]
 """),
     code("""
-results.figures()["fig8_plan"]
+figs["fig8_plan"]
 """),
     code("""
 results.random_check
@@ -113,10 +114,10 @@ is simplified and every grasp transition gets an object pose reachable by the ar
 display(Markdown(results.tables()["experiments"]))
 """),
     code("""
-results.figures()["exp1_plan"]
+figs["exp1_plan"]
 """),
     code("""
-results.figures()["exp2_plan"]
+figs["exp2_plan"]
 """),
     md("""
 ## Execution in SAPIEN (Sec. IV-E)
@@ -127,8 +128,8 @@ The plot shows where the cylinder went; the animation replays the run.
 """),
     code("""
 for name in params.execute_experiments:
-    if f"{name}_object_track" in results.figures():
-        display(results.figures()[f"{name}_object_track"])
+    if f"{name}_object_track" in figs:
+        display(figs[f"{name}_object_track"])
 """),
     code("""
 for name, html in results.scenes().items():

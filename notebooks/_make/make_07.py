@@ -83,7 +83,7 @@ Scenario (initial state faint, final state solid, workspace limits dotted), fing
 environment forces (e0, e1) and the object's x against the low-weight suggested trajectory.
 """),
     code("""
-figs = results.figures()
+figs = notebook_figures(results)
 figs["disk_env"]
 """),
     md("""

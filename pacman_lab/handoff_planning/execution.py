@@ -272,6 +272,7 @@ class ExecParams:
     joint_speed: float = 0.8  # rad/s, arm joint speed along a path
     joint_accel: float = 1.0  # rad/s^2, arm joint acceleration (trapezoidal profile, ``time_scale``)
     close_time: float = 1.5  # s of synergy ramp for a closure
+    open_time: float = 1.5  # s of synergy ramp down for an opening
     settle_time: float = 0.3  # s after each segment
     arm_stiffness: float = 3000.0  # N m / rad (position-controlled LWR)
     arm_damping: float = 150.0
@@ -453,10 +454,13 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
         else:
             drive = hands[seg.arm]
             eta0 = float(drive.eta or 0.0)
-            n = max(1, int(params.close_time / params.dt))
+            n = max(1, int((params.close_time if seg.kind == "close" else params.open_time) / params.dt))
             for j in range(1, n + 1):
                 drive.apply(eta0 + (seg.eta - eta0) * j / n)
                 step()
+                if debug and nstep % 25 == 0:
+                    print(nstep, "hand", np.round(obj.get_pose().p, 3), np.round(obj.find_component_by_type(sapien.physx.PhysxRigidDynamicComponent).get_angular_velocity(), 2),
+                          sorted({c.a for c in contacts_between(scene, None, "cylinder")}))
         if seg.path is not None:
             for i in robot.arm_index[seg.arm]:
                 joints[i].set_drive_velocity_target(0.0)

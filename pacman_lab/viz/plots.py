@@ -107,3 +107,18 @@ def bar_comparison(labels, ours, paper, ax=None, ylabel: str = "", title: str = 
         ax.set_title(title)
     ax.legend(fontsize=8)
     return fig
+
+
+def notebook_figures(results) -> dict:
+    """``results.figures()`` detached from pyplot, for notebooks.
+
+    Chapter figures are made with pyplot; in a notebook the inline backend would show every
+    figure of a cell at its end, so a cell that builds them all and a later cell that shows one
+    would show each twice. Closed figures still display as a cell's value or via ``display``.
+    """
+    import matplotlib.pyplot as plt
+
+    figs = results.figures()
+    for fig in figs.values():
+        plt.close(fig)
+    return figs
