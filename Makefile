@@ -12,7 +12,6 @@ BUILD  ?= build
 # batch runner use the cores instead.
 export OMP_NUM_THREADS ?= 1
 export PYTHONHASHSEED ?= 0
-export MPLBACKEND ?= Agg
 
 .PHONY: install test reproduce book book-fast lab bench clean
 

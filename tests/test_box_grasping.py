@@ -335,7 +335,7 @@ def test_chapter_mini_run_on_the_procedural_colander():
     assert {"fig2_decompositions", "table1_bars"} <= set(r.figures())
     assert "holds on" in r.discussion()
     json.dumps(to_jsonable(r.to_dict()), allow_nan=False)
-    assert "A.2 Table I: MVBB beats the A.1 method on every object" in r.checks("paper")
+    assert "claim: A.2 Table I: MVBB beats the A.1 method on every object" in r.checks("paper")
 
 
 def test_literal_absolute_area_criterion_misses_the_L_split():

@@ -1,5 +1,6 @@
 """The book builds, strictly, from the notebooks `make test` just executed, and each chapter
 page holds its figures. Runs last in `make test` (see the Makefile)."""
+import html
 import os
 import re
 import sys
@@ -47,8 +48,12 @@ def test_chapter_page_has_figures(built, chapter):
 def test_meshcat_viewer_is_shared(built):
     html_dir, stats = built
     scenes = sum(s["scenes"] for s in stats.values())
-    if scenes:
-        js = html_dir / "_static" / "meshcat_viewer.js"
-        assert js.exists() and js.stat().st_size > 100_000
-        for page in html_dir.glob("*.html"):
-            assert page.stat().st_size < 5_000_000, f"{page.name} embeds the viewer script"
+    assert scenes >= len(CHAPTERS), f"only {scenes} meshcat scenes in the book"
+    js = html_dir / "_static" / "meshcat_viewer.js"
+    assert js.exists() and js.stat().st_size > 100_000
+    from pacman_lab.viz import viewer_script
+
+    head = viewer_script()[:2000]
+    for page in html_dir.glob("*.html"):
+        text = page.read_text()
+        assert head not in text and html.escape(head, quote=True) not in text, f"{page.name} embeds the viewer script"

@@ -35,6 +35,7 @@ from pacman_lab.contact_optimisation import Params, run
 from pacman_lab.contact_optimisation import tasks as contact_tasks
 from pacman_lab.core import modes
 from pacman_lab.core.report import provenance, provenance_markdown
+from pacman_lab.viz import notebook_figures
 """),
     code("""
 from pacman_lab.core import modes
@@ -128,11 +129,9 @@ display(Markdown(tables["emergent"]))
 display(Markdown(results.discussion()))
 """),
     code("""
-checks = results.checks(MODE)
-checks
-"""),
-    code("""
-assert all(checks.values()), {k: v for k, v in checks.items() if not v}
+from pacman_lab.core.report import assert_checks
+
+display(Markdown(assert_checks(results.checks(MODE))))
 """),
     md("""
 ## Provenance

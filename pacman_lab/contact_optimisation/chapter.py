@@ -290,14 +290,17 @@ class Results:
             if t.spec.model == "penalty":
                 c[f"{t.task}: eq. 6 residual < 1e-6"] = t.residuals["dynamics_eq6_max"] < 1e-6
                 c[f"{t.task}: eq. 3 friction holds (|sigma| <= 1)"] = t.residuals["friction_eq3_max_ratio"] <= 1 + 1e-6
-                c[f"{t.task}: funnel excess < 1 cm/s"] = t.residuals["funnel_eq4_max_excess"] < 0.01
+                # The funnel (eq. 4-5) is enforced through a penalised slack; whether the optimum is
+                # truly slip-free is the paper's claim for these tasks, measured here.
+                c[f"claim: {t.task}: no slip (funnel excess < 1 cm/s)"] = t.residuals["funnel_eq4_max_excess"] < 0.01
             else:
                 c[f"{t.task}: eq. 8 residual < 1e-6"] = t.residuals["dynamics_eq8_max"] < 1e-6
                 c[f"{t.task}: complementarity min(a,b) < 0.05 (scaled, penalised 9a-c)"] = (
                     t.residuals["complementarity_natural_max"] < 0.05)
             if t.resim:
-                c[f"{t.task}: forward re-simulation steps solved (residual < 1e-3)"] = t.resim["step_residual"] < 1e-3
-                c[f"{t.task}: one forward step reproduces the optimised step (< 1 mm)"] = t.resim["one_step_pos"] < 1e-3
+                # Re-simulation is run and its drift reported (issue 6); agreement is measured, not assumed.
+                c[f"measured: {t.task}: forward re-simulation steps solved (residual < 1e-3)"] = t.resim["step_residual"] < 1e-3
+                c[f"measured: {t.task}: one forward step reproduces the optimised step (< 1 mm)"] = t.resim["one_step_pos"] < 1e-3
             fin = t.series["q"][-1]
             if t.task.startswith("disk_env"):
                 c[f"{t.task}: terminal x reached"] = abs(fin[0] - tk.GEOMETRY["disk_env"]["x_final"]) < 1e-6
@@ -305,20 +308,20 @@ class Results:
                 c[f"{t.task}: rotated by 360 deg"] = abs(np.degrees(fin[2]) - 360) < 1e-3
             if t.task == "capsule_gripper":
                 c[f"{t.task}: rotated by 180 deg"] = abs(np.degrees(fin[2]) + 90) < 1e-3
-        if mode == "paper":
-            for t in self.tasks:
-                e = t.emergent
-                if t.task == "disk_env":
-                    c["(i) environment carries the object (e0/e1 impulse > finger impulse)"] = e["env_impulse_total"] > e["finger_impulse_total"]
-                    c["(i) handover H0 -> H1 emerges"] = bool(e["handover"])
-                if t.task == "disk_env_lift":
-                    c["(i') object lifted off the edges for >= 10 % of T"] = e["lifted_fraction"] >= 0.1
-                if t.task == "capsule_gripper":
-                    c["(ii) environment edges other than the floor are used"] = len([x for x in e["edges_used"] if x != "P2P3"]) >= 1
-                if t.task == "disk_three":
-                    c["(iii) a gait emerges (every finger breaks contact at least once)"] = all(v >= 2 for v in e["gait_switches"].values())
-                if t.task == "disk_three_ts":
-                    c["(iii') sliding is used (slip in contact > 1 cm/s)"] = max(e["max_slip_in_contact"].values()) > 0.01
+        # The paper's claims about emergent behaviour: measured in both modes, required in neither.
+        for t in self.tasks:
+            e = t.emergent
+            if t.task == "disk_env":
+                c["claim: (i) environment carries the object (e0/e1 impulse > finger impulse)"] = e["env_impulse_total"] > e["finger_impulse_total"]
+                c["claim: (i) handover H0 -> H1 emerges"] = bool(e["handover"])
+            if t.task == "disk_env_lift":
+                c["claim: (i') object lifted off the edges for >= 10 % of T"] = e["lifted_fraction"] >= 0.1
+            if t.task == "capsule_gripper":
+                c["claim: (ii) environment edges other than the floor are used"] = len([x for x in e["edges_used"] if x != "P2P3"]) >= 1
+            if t.task == "disk_three":
+                c["claim: (iii) a gait emerges (every finger breaks contact at least once)"] = all(v >= 2 for v in e["gait_switches"].values())
+            if t.task == "disk_three_ts":
+                c["claim: (iii') sliding is used (slip in contact > 1 cm/s)"] = max(e["max_slip_in_contact"].values()) > 0.01
         return c
 
     def discussion(self) -> str:

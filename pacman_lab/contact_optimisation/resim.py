@@ -122,14 +122,27 @@ def resimulate_penalty(model: PenaltyModel, prob: MultiStageProblem, W: np.ndarr
     xk = X[:, 0].copy()
     sim = [xk.copy()]
     worst = 0.0
+    def forward(x_now, x_prev, uk):
+        """Newton from the constant-velocity extrapolation, then from x_k: the stiff springs make a
+        start at x_k alone fail on many steps (h >> the spring's period)."""
+        best = None
+        for start in (2 * x_now - x_prev, x_now):
+            z, nr, _ = _newton(lambda zz: R(zz, x_now, uk), lambda zz: J(zz, x_now, uk), start)
+            if best is None or nr < best[1]:
+                best = (z, nr)
+            if nr < 1e-9:
+                break
+        return best
+
     one_step = 0.0  # local defect: one forward step from the optimised x_k vs the optimised x_k+1
+    x_prev = xk.copy()
     for k in range(prob.N):
         uk = U[:, k]
-        zl, _, _ = _newton(lambda z: R(z, X[:, k], uk), lambda z: J(z, X[:, k], uk), X[:, k])
+        zl, _ = forward(X[:, k], X[:, k - 1] if k else X[:, 0], uk)
         one_step = max(one_step, float(np.abs(zl[:2] - X[:2, k + 1]).max()))
-        z, nr, _ = _newton(lambda z: R(z, xk, uk), lambda z: J(z, xk, uk), xk)
+        z, nr = forward(xk, x_prev, uk)
         worst = max(worst, nr)
-        xk = z
+        x_prev, xk = xk, z
         sim.append(xk.copy())
     sim = np.array(sim)
     t = np.arange(prob.N + 1) * h

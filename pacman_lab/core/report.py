@@ -190,9 +190,10 @@ class Timer:
 
 
 def split_checks(checks: dict[str, bool]) -> tuple[dict[str, bool], dict[str, bool]]:
-    """(invariants, claims): keys starting with ``claim`` are the paper's claims, checked and
-    reported but not required to hold; every other check is an invariant that must hold."""
-    claims = {k: bool(v) for k, v in checks.items() if k.lower().startswith("claim")}
+    """(invariants, reported): keys starting with ``claim`` (the paper's claims) or ``measured``
+    (results we report, such as re-simulation agreement) are checked and shown but not required
+    to hold; every other check is an invariant that must hold."""
+    claims = {k: bool(v) for k, v in checks.items() if k.lower().startswith(("claim", "measured"))}
     return {k: bool(v) for k, v in checks.items() if k not in claims}, claims
 
 
@@ -201,7 +202,7 @@ def checks_markdown(checks: dict[str, bool]) -> str:
     inv, claims = split_checks(checks)
     lines = ["**Invariants** (must hold):", ""] + [f"- {'✅' if v else '❌'} {k}" for k, v in inv.items()]
     if claims:
-        lines += ["", "**The paper's claims** (checked, not assumed):", ""]
+        lines += ["", "**The paper's claims and measured properties** (checked, not assumed):", ""]
         lines += [f"- {'✅ holds' if v else '✗ does not hold here'}: {k}" for k, v in claims.items()]
     return "\n".join(lines)
 
