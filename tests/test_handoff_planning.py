@@ -447,3 +447,38 @@ def test_experiment_database_and_experiment2_plan(vito):
                 q_arm = ex.q if st == ex.step.dst else None
                 if q_arm is not None:
                     assert np.allclose(vito.kin.frame_pose(q_arm, vito.palm_frame(st.e)), T_palm, atol=2e-3)
+
+
+# ------------------------------------------------------------------ grasp holding (A.1 harness)
+@pytest.mark.parametrize("kind", ["side", "top"])
+def test_synthesised_cylinder_grasp_holds_by_friction(kind):
+    """The A.1 trial holds the experiment cylinder with the palm at GRASP_DEPTH; with the
+    object axis at builders.PALM_DEPTH (behind the finger bases) the fingertips push it out."""
+    from pacman_lab.handoff_planning import experiment_db as ed
+
+    r = ed.synthesise_grasp(kind, np.pi / 2)
+    assert r.stable and r.status == "stable", r.status
+    assert r.drift < 0.06  # m: the can settles in the fingers, it does not fall
+    assert r.synergy < 0.8 * 24.92  # the fingers stopped on the can, not at the closed limits
+    old = dict(ed.GRASP_DEPTH)
+    try:
+        ed.GRASP_DEPTH[kind] = builders.PALM_DEPTH
+        bad = ed.synthesise_grasp(kind, np.pi / 2)
+    finally:
+        ed.GRASP_DEPTH.update(old)
+    assert not bad.stable and bad.status in ("dropped", "ejected")
+
+
+def test_time_scale_limits_speed_and_acceleration():
+    from pacman_lab.handoff_planning.execution import time_scale
+
+    path = np.array([[0.0, 0.0], [0.5, -0.2], [0.5, 0.6]])
+    dt, vmax, amax = 0.004, 0.8, 0.4
+    out = list(time_scale(path, vmax, amax, dt))
+    q = np.array([o[0] for o in out])
+    v = np.array([o[1] for o in out])
+    assert np.allclose(q[-1], path[-1], atol=1e-9) and np.allclose(v[-1], 0.0, atol=1e-9)
+    speed = np.max(np.abs(v), axis=1)
+    assert speed.max() <= vmax + 1e-9
+    assert np.max(np.abs(np.diff(speed))) / dt <= amax * 1.01
+    assert np.all(np.max(np.abs(np.diff(np.vstack([path[0], q]), axis=0)), axis=1) <= vmax * dt + 1e-9)

@@ -68,8 +68,8 @@ class Params:
 
     @classmethod
     def fast(cls) -> "Params":
-        """Same code path; fewer random databases, two grasp azimuths, faster arm motions."""
-        return cls(random_databases=25, azimuths_deg=(90.0, 270.0), ompl_time_limit=5.0, joint_speed=1.2)
+        """Same code path; fewer random databases and grasp azimuths (arm speeds as in paper mode)."""
+        return cls(random_databases=25, azimuths_deg=(90.0, 270.0), ompl_time_limit=5.0)
 
 
 def resting(kind: str, x: float, y: float, yaw_deg: float, table_z: float) -> np.ndarray:

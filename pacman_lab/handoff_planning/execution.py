@@ -47,6 +47,9 @@ class Segment:
                 "holder": self.holder, "plan_time": self.plan_time}
 
 
+LIFT = 0.08  # m, straight vertical lift after a pick from the table and before a put-down
+
+
 def rrt_connect(robot: VitoPlanner, q_from: np.ndarray, q_to: np.ndarray, arm: int, valid_full, time_limit: float = 5.0,
                 seed: int = 0, resolution: float = 0.005) -> np.ndarray:
     """OMPL RRT-Connect in the 7-D joint space of ``arm`` (others fixed at ``q_from``)."""
@@ -196,16 +199,50 @@ def build_script(db: Snapshot, robot: VitoPlanner, cp: CartesianPlan, eta_close:
         segs.append(Segment(kind, arm, path, holder=holder, T_obj_expected=Texp))
         q = path[-1].copy()
 
+    def cartesian(arm, q_a, T_b, holding, n=11, max_jump=0.3):
+        """IK waypoints on the straight palm line from q_a's palm to T_b (None if IK fails)."""
+        T_a = robot.kin.frame_pose(q_a, robot.palm_frame(arm))
+        wps, qq = [q_a.copy()], q_a.copy()
+        for u in np.linspace(0.0, 1.0, n)[1:]:
+            T_u = T_b.copy()
+            T_u[:3, 3] = (1 - u) * T_a[:3, 3] + u * T_b[:3, 3]
+            qq, ok = robot.ik(arm, T_u, qq, valid=lambda x: valid(x, holding, arm))
+            # a jump between waypoints means IK changed branch: not a straight palm line
+            if not ok or np.max(np.abs(qq - wps[-1])) > max_jump:
+                return None
+            wps.append(qq.copy())
+        return densify(np.array(wps), 0.02)
+
+    def up(T, dz=LIFT):
+        T = T.copy()
+        T[2, 3] += dz
+        return T
+
     for ex in cp.exchanges:
         giver = ex.step.src.e if robot.movable(ex.step.src.e) else None
         recv = ex.step.dst.e if robot.movable(ex.step.dst.e) else None
-        # 1. the holder carries the object to the exchange configuration
+        # 1. the holder carries the object to the exchange configuration; onto the table it
+        #    comes from LIFT above and goes straight down (a free RRT path slid the can along
+        #    the tabletop, and the table's friction pulled it out of the fingers: measured, exp2)
         if giver is not None:
             idx = robot.arm_index[giver]
             if np.max(np.abs(q[idx] - ex.q[idx])) > 1e-6:
+                down = None
+                if recv is None:
+                    # planned upwards from the exchange configuration and reversed, so that it
+                    # ends exactly there on the same IK branch
+                    T_place = robot.kin.frame_pose(ex.q, robot.palm_frame(giver))
+                    path_up = cartesian(giver, ex.q, up(T_place), (giver,))
+                    if path_up is not None:
+                        down = (path_up[-1], path_up[::-1].copy())
                 q_goal = q.copy()
-                q_goal[idx] = ex.q[idx]
+                q_goal[idx] = ex.q[idx] if down is None else down[0][idx]
                 move(giver, q_goal, holding=(giver,))
+                if down is not None:
+                    path = down[1].copy()
+                    path[:, [i for i in range(len(q)) if i not in set(idx)]] = q[[i for i in range(len(q)) if i not in set(idx)]]
+                    segs.append(Segment("descend", giver, path, holder=holder, T_obj_expected=carry(path[-1])))
+                    q = path[-1].copy()
         T_obj = ex.T_obj.copy() if carry is None else carry(q)
         # 2. the receiving hand: free motion to the approach start, straight approach, close
         if recv is not None:
@@ -228,22 +265,14 @@ def build_script(db: Snapshot, robot: VitoPlanner, cp: CartesianPlan, eta_close:
             holder = recv
             # straight Cartesian retreat to the grasp's approach start (IK waypoints): a
             # joint-space line between the ends bowed the open fingers through the can
-            T_a = robot.kin.frame_pose(q, robot.palm_frame(giver))
+            hold_r = (giver,) + ((recv,) if recv is not None else ())  # the open fingers still touch it
             T_b = palm_pose(db, gid, T_obj, 0)
-            hold_r = (recv,) if recv is not None else ()
-            wps, qq, ok = [q.copy()], q.copy(), True
-            for u in np.linspace(0.0, 1.0, 6)[1:]:
-                T_u = T_a.copy()
-                T_u[:3, 3] = (1 - u) * T_a[:3, 3] + u * T_b[:3, 3]
-                qq, ok = robot.ik(giver, T_u, qq, valid=lambda x: valid(x, hold_r, giver))
-                if not ok:
-                    break
-                wps.append(qq.copy())
+            path = cartesian(giver, q, T_b, hold_r)
+            ok = path is not None
             if not ok:  # fall back to the joint-space line to an IK solution of the end
                 qq, ok = robot.ik(giver, T_b, q, valid=lambda x: valid(x, hold_r, giver))
-                wps = [q.copy(), qq.copy()]
+                path = densify(np.array([q.copy(), qq.copy()]), 0.02)
             if ok:
-                path = densify(np.array(wps), 0.02)
                 segs.append(Segment("retreat", giver, path, holder=holder, T_obj_expected=T_obj))
                 q = path[-1].copy()
             q_goal = q.copy()
@@ -251,6 +280,12 @@ def build_script(db: Snapshot, robot: VitoPlanner, cp: CartesianPlan, eta_close:
             move(giver, q_goal, holding=(recv,) if recv is not None else ())
         holder = recv
         carry = _carry_fn(robot, recv, q, T_obj) if recv is not None else None
+        # 4. picked up from the table: lift straight up before any free motion
+        if giver is None and recv is not None:
+            path = cartesian(recv, q, up(robot.kin.frame_pose(q, robot.palm_frame(recv))), (recv,))
+            if path is not None:
+                segs.append(Segment("lift", recv, path, holder=holder, T_obj_expected=carry(path[-1])))
+                q = path[-1].copy()
     return Script(segs, home, cp.T_start, cp.T_goal, time.perf_counter() - t0)
 
 
@@ -270,7 +305,7 @@ class ExecParams:
     solver_position_iterations: int = 20
     solver_velocity_iterations: int = 2
     joint_speed: float = 0.8  # rad/s, arm joint speed along a path
-    joint_accel: float = 1.0  # rad/s^2, arm joint acceleration (trapezoidal profile, ``time_scale``)
+    joint_accel: float = 0.4  # rad/s^2, arm joint acceleration (trapezoidal profile, ``time_scale``)
     close_time: float = 1.5  # s of synergy ramp for a closure
     open_time: float = 1.5  # s of synergy ramp down for an opening
     settle_time: float = 0.3  # s after each segment
@@ -278,7 +313,7 @@ class ExecParams:
     arm_damping: float = 150.0
     friction: float = 1.0
     object_mass: float = 0.25  # kg
-    object_angular_damping: float = 1.0  # 1/s (rolling resistance, see ``_add_cylinder``)
+    object_angular_damping: float = 20.0  # 1/s (rolling resistance, see ``_add_cylinder``)
     record_every: int = 25  # steps between animation frames
     slip_tol: float = 0.05  # m: monitor threshold on the object's deviation from the expected pose
 

@@ -194,8 +194,8 @@ class ExperimentDBParams:
     azimuths: tuple[float, ...] = (np.pi / 2, 3 * np.pi / 2, 0.0, np.pi)
     kinds: tuple[str, ...] = KINDS
     # keep only grasps the simulated trial found stable (the paper's synthesis). False keeps
-    # every geometric candidate with the trial's verdict in its quality (see the chapter's
-    # discussion: the A.1 harness did not hold this cylinder in our runs).
+    # every geometric candidate with the trial's verdict in its quality (with GRASP_DEPTH the
+    # A.1 harness holds every side and top candidate; at PALM_DEPTH it held none).
     require_stable: bool = False
 
 
