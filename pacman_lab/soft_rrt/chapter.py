@@ -193,8 +193,10 @@ class Results:
             "anytime_cost_never_increases": bool(np.all(np.diff(any_t) <= 1e-12)
                                                  and self.main["cost_increases"] == 0),
             "rho_uniform_grows_with_epsilon": bool(np.all(np.diff(rho_u) >= 0)),
-            # where uniform sampling finds enough of M_r to learn from (>= 5 hits), biased is better
-            "biased_rho_above_uniform": bool(all(
+            # where uniform sampling finds enough of M_r to learn from (>= 5 hits), biased is better:
+            # the claim of the biased sampler (after Bialkowski et al.), measured, not assumed. In paper
+            # mode it fails at epsilon = 0.1 N (29 uniform vs 14 biased hits in 4000).
+            "claim_biased_rho_above_uniform": bool(all(
                 b["rho"] > u["rho"] for u, b in zip(
                     [r for r in self.rho if r["sampler"] == "uniform"],
                     [r for r in self.rho if r["sampler"] == "biased"]) if u["accepted"] >= 5)),
