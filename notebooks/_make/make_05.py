@@ -5,7 +5,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from nbtools import code, md, write_notebook  # noqa: E402
+from nbtools import code, md, parameter_cells, write_notebook  # noqa: E402
 
 CELLS = [
     md("""
@@ -34,14 +34,7 @@ from pacman_lab.soft_rrt import Params, run
 from pacman_lab.soft_rrt.chapter import equilibrium_example
 from pacman_lab.viz import notebook_figures, show_html
 """),
-    code("""
-from pacman_lab.core import modes
-MODE = modes.current_mode()
-""", "parameters"),
-    code("""
-params = modes.params_for(Params, MODE)
-params
-"""),
+    *parameter_cells(),
     md("""
 ## The example of Sec. VI, in one place
 
@@ -131,7 +124,9 @@ figs.get("execution_forces")
 ## Ours beside the paper's, and why they differ
 """),
     code("""
-display(Markdown(tables["paper_vs_ours"]))
+from pacman_lab.core.tables import comparison_table
+
+display(Markdown(comparison_table(results.comparisons())))
 display(Markdown(results.discussion()))
 """),
     md("""

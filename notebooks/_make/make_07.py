@@ -5,7 +5,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from nbtools import code, md, write_notebook  # noqa: E402
+from nbtools import code, md, parameter_cells, write_notebook  # noqa: E402
 
 CELLS = [
     md("""
@@ -37,14 +37,7 @@ from pacman_lab.core import modes
 from pacman_lab.core.report import provenance, provenance_markdown
 from pacman_lab.viz import notebook_figures
 """),
-    code("""
-from pacman_lab.core import modes
-MODE = modes.current_mode()
-""", "parameters"),
-    code("""
-params = modes.params_for(Params, MODE)
-params
-"""),
+    *parameter_cells(),
     md("""
 ## Chosen geometry (one place, fixed)
 
@@ -75,7 +68,9 @@ results = run(params, out=None, progress=True)
     code("""
 tables = results.tables()
 display(Markdown(tables["solves"]))
-display(Markdown(tables["comparison"]))
+from pacman_lab.core.tables import comparison_table
+
+display(Markdown(comparison_table(results.comparisons())))
 """),
     md("""
 ## Task (i): disk, two fingers, environment edges (Figs 3-4)

@@ -40,3 +40,12 @@ def write_notebook(path: Path, cells: list) -> Path:
     path = Path(path)
     nbformat.write(nb, path)
     return path
+
+
+def parameter_cells(params_cls: str = "Params") -> list:
+    """The cell tagged ``parameters`` (the run mode) and the cell that picks ``Params`` for it:
+    the same two cells open every chapter notebook."""
+    return [
+        code("from pacman_lab.core import modes\nMODE = modes.current_mode()", "parameters"),
+        code(f"params = modes.params_for({params_cls}, MODE)\nparams"),
+    ]

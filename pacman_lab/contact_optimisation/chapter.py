@@ -12,7 +12,7 @@ import numpy as np
 from ..core.paper_values import A7
 from ..core.report import Comparison, to_jsonable
 from ..core.seeds import DEFAULT_SEED
-from ..core.tables import comparison_table, markdown_table
+from ..core.tables import markdown_table
 from . import resim as rs
 from . import tasks as tk
 from .transcription import OK_STATUSES, TrajectoryOptimiser
@@ -268,7 +268,7 @@ class Results:
             e = t.emergent
             em.append([t.task, f"{e['env_impulse_total']:.3g}", f"{e['finger_impulse_total']:.3g}", _claim_text(t)])
         emerg = markdown_table(["task", "environment impulse [N s]", "finger impulse [N s]", "measured behaviour"], em)
-        return {"comparison": comparison_table(self.comparisons()), "solves": solve, "checks": resim, "emergent": emerg}
+        return {"solves": solve, "checks": resim, "emergent": emerg}
 
     def figures(self) -> dict:
         from . import plots

@@ -162,7 +162,7 @@ class Results:
         return out
 
     def tables(self) -> dict:
-        from pacman_lab.core.tables import comparison_table, markdown_table
+        from pacman_lab.core.tables import markdown_table
         s = self.summary()
         rows = [(n, f"{v['solved']}/{v['runs']}", _cell(v["t_first_median"]), _cell(v["t_ratio_to_soft"]),
                  _cell(v["cost_median"]), _cell(v["cost_ratio_to_soft"]), v["n_equilibria_median"])
@@ -175,7 +175,7 @@ class Results:
                              "internal force RMS error (N)", "max normal force (N)"],
                             [(k, v["grasp_held_fraction"], v["final_disk_error_m"], v["f_int_rms_error_to_set"],
                               v["f_max"]) for k, v in self.exec_summary().items()])
-        return {"paper_vs_ours": comparison_table(self.comparisons()), "planners": planners,
+        return {"planners": planners,
                 "acceptance_rate": rho, "execution": ex}
 
     # ---- invariants and claims ------------------------------------------------------------------
