@@ -5,7 +5,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from nbtools import code, md, parameter_cells, write_notebook  # noqa: E402
+from nbtools import closing_cells, code, md, parameter_cells, write_notebook  # noqa: E402
 
 CELLS = [
     md("""
@@ -124,17 +124,7 @@ every candidate collision-free and simulated, trials finished); the paper's clai
 (MVBB beats A.1 on every object, no MVBB start in collision, the kettle's outermost box is an
 extremity).
 """),
-    code("""
-from pacman_lab.core.report import assert_checks
-
-display(Markdown(assert_checks(results.checks(MODE))))
-"""),
-    md("""
-## Provenance
-"""),
-    code("""
-display(Markdown(provenance_markdown(provenance(mode=MODE, seed=params.seed))))
-"""),
+    *closing_cells(),
 ]
 
 if __name__ == "__main__":

@@ -5,7 +5,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from nbtools import code, md, parameter_cells, write_notebook  # noqa: E402
+from nbtools import closing_cells, code, md, parameter_cells, write_notebook  # noqa: E402
 
 CELLS = [
     md("""
@@ -136,17 +136,7 @@ Invariants in fast mode (eq. 2-5 residuals, epsilon on every tree edge and on th
 path, non-increasing RRT* cost, rho growing with epsilon, biased above uniform, controller better
 than open loop); the paper's claims in paper mode.
 """),
-    code("""
-from pacman_lab.core.report import assert_checks
-
-display(Markdown(assert_checks(results.checks(MODE))))
-"""),
-    md("""
-## Provenance
-"""),
-    code("""
-display(Markdown(provenance_markdown(provenance(mode=MODE, seed=params.seed))))
-"""),
+    *closing_cells(),
 ]
 
 if __name__ == "__main__":

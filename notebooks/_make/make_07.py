@@ -5,7 +5,7 @@ import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from nbtools import code, md, parameter_cells, write_notebook  # noqa: E402
+from nbtools import closing_cells, code, md, parameter_cells, write_notebook  # noqa: E402
 
 CELLS = [
     md("""
@@ -123,17 +123,7 @@ display(Markdown(tables["checks"]))
 display(Markdown(tables["emergent"]))
 display(Markdown(results.discussion()))
 """),
-    code("""
-from pacman_lab.core.report import assert_checks
-
-display(Markdown(assert_checks(results.checks(MODE))))
-"""),
-    md("""
-## Provenance
-"""),
-    code("""
-display(Markdown(provenance_markdown(provenance(MODE, params.seed))))
-"""),
+    *closing_cells(),
 ]
 
 if __name__ == "__main__":

@@ -49,3 +49,14 @@ def parameter_cells(params_cls: str = "Params") -> list:
         code("from pacman_lab.core import modes\nMODE = modes.current_mode()", "parameters"),
         code(f"params = modes.params_for({params_cls}, MODE)\nparams"),
     ]
+
+
+def closing_cells() -> list:
+    """The results check (invariants asserted, claims reported) and the provenance: the same
+    closing cells end every chapter notebook."""
+    return [
+        code("from pacman_lab.core.report import assert_checks\n\n"
+             "display(Markdown(assert_checks(results.checks(MODE))))"),
+        md("## Provenance"),
+        code("display(Markdown(provenance_markdown(provenance(mode=MODE, seed=params.seed))))"),
+    ]
