@@ -192,3 +192,24 @@ def test_params_paper_and_fast():
     # fast: the same knobs, smaller counts and horizons
     assert f.n_points * f.n_rot < 400 and f.physics.duration < p.physics.duration
     assert type(f) is type(p) and f.seed == p.seed
+
+
+# ----------------------------------------------------------------------------- fidelity knobs
+def test_finger_conditioning_knobs():
+    """The fidelity-study knobs touch only the finger links/joints, and only when set."""
+    from pacman_lab.softhand_grasping.trial import _build
+
+    def masses(physics):
+        _scene, art, *_ = _build(None, np.eye(4), physics, with_table=False)
+        return {l.get_name(): l.get_mass() for l in art.get_links()}, art
+
+    base, _ = masses(PhysicsParams())
+    heavy, art = masses(PhysicsParams(finger_mass_scale=4.0, finger_inertia_floor=1e-6, joint_armature=1e-6))
+    for name, m in base.items():
+        want = m if name.endswith(("root_link", "mount_link", "palm_link")) else 4.0 * m
+        assert heavy[name] == pytest.approx(want, rel=1e-5), name
+    assert all(np.min(l.get_inertia()) >= 1e-6 * (1 - 1e-5) for l in art.get_links()
+               if not l.get_name().endswith(("root_link", "mount_link", "palm_link")))
+    assert all(j.get_armature()[0] == pytest.approx(1e-6) for j in art.get_active_joints())
+    with pytest.raises(ValueError, match="PhysicsParams.finger_mass_scale must be positive, got 0.0"):
+        masses(PhysicsParams(finger_mass_scale=0.0))

@@ -23,13 +23,23 @@ class PhysicsParams:
     """Physics of one grasp trial (A.1 Sec. V).
 
     Time and solver (chosen by measurement, fidelity before speed)
-      dt = 1/500 s, solver_position_iterations = 20, velocity 2 (TGS). The same 7 cup
-      postures (scan, 32 convex parts) gave stable grasps: dt 1/200 with 6 or 12
-      iterations 0/7 (13.5x and 11.4x real time per core), 1/250-20 it 3/7 (5.5x),
-      1/333-8 3/7 (6.1x), 1/500-6 2/7 (4.7x), 1/500-20 5/7 (2.7x), 1/1000-20 4/7 (1.4x,
-      the 4 stable ones among the 5 at 1/500). A 5 ms step loses grasps that a 1-2 ms step
-      keeps, so we pay the 1/500 s step and stay below the issue's 10x target
-      (benchmarks/results/softhand_grasping.json).
+      dt = 1/500 s, solver_position_iterations = 20, velocity 2 (TGS). Why not coarser
+      (benchmarks/bench_softhand_fidelity.py, second session): the squeeze the drives
+      put through the contacts is a solver-convergence quantity. On one cup posture at the
+      end of phase 1 the hand-object contact force sums to 141 N at dt 1/1000-30 it, 99 N
+      at 1/500-20, 90 N at 1/250-30 and 11 N at 1/250-10, with the same drive torques and a
+      steady state (std < 1 N): the drive torque of the 2.5-10 g links does not reach a
+      0.3-1 kg object within few iterations. Fewer iterations therefore mean a weaker
+      grip and lost grasps, worst on the heavy pot (stable, of the same 32 postures: 6 at
+      1/1000-30, 2 at 1/500-20, 4 at 1/250-10 with fingers x4; cup, 48 postures: 19 at
+      1/500-20, 21 at 1/250-10 x4, 27 at 1/1000-30 x4). The 10x settings (1/250-10: 11x,
+      1/200-8: 14x per core) change the physics, so we stay at 1/500-20 (3-4x per core)
+      and report the issue's 10x target as not met (benchmarks/results/).
+      Explored and rejected: fixed tendons for the twin joints (NaN at stiffness >= 5
+      without damping; 1.6 rad residual under load with it), joint armature 1e-6..1e-4
+      (ejections, forces 3-10x the reference), convex parts capped at 32-64 vertices (no
+      speed-up: the cost is the 33-DoF articulation, 6.5x real time per core with no
+      contact at all at 1/500-20).
       contact_offset = 2 mm: contacts are generated within this gap; a small value keeps
         the number of near-miss pairs (Python-side cost, STACK-NOTES) low.
     Phases (A.1 Sec. V, PaperValue ``A1.protocol``)
@@ -51,6 +61,12 @@ class PhysicsParams:
         constraint, A.1 Fig. 5c), 10x the half-joint spring 2E; its targets are refreshed
         every ``coupling_every`` = 1 step: refreshing every 2nd step halves the Python cost
         but flipped marginal grasps on the test cylinder (stable -> dropped), so we pay it;
+      finger_mass_scale = 1, joint_armature = 0: the finger links keep the MODEL-FACTS
+        masses (2.5-10 g) and no joint armature is added. Both are knobs of the fidelity
+        study (benchmarks/bench_softhand_fidelity.py): with the hand fixed and gravity off
+        they change no quasi-static equilibrium, only how well PhysX conditions the light
+        links, yet they change outcomes even at dt 1/1000 (pot: 6/32 stable at scale 1,
+        14/32 at scale 4), so they are not a free speed-up and stay at the model's values;
       hand_gravity = False: the hand is carried by a robot; its 5-10 g links would bend the
         fingers by < 1 % of their range under E = 1 Nm/rad (and would bias the q* check).
     Contact
@@ -79,6 +95,9 @@ class PhysicsParams:
     joint_damping: float = 0.05  # Nm s/rad
     twin_coupling: float = 20.0  # Nm/rad, spring between the two halves of an SR joint
     coupling_every: int = 1  # steps between updates of the coupling targets
+    finger_mass_scale: float = 1.0  # x MODEL-FACTS masses of the finger links (fidelity study knob)
+    finger_inertia_floor: float = 0.0  # kg m^2, lower bound on finger link moments (study knob)
+    joint_armature: float = 0.0  # kg m^2 per finger joint (study knob)
     hand_gravity: bool = False
     friction: float = 1.0
     restitution: float = 0.0

@@ -202,6 +202,7 @@ def _build(om: ObjectModel, root_pose, physics: PhysicsParams, with_table: bool 
         static_friction=physics.friction, dynamic_friction=physics.friction, restitution=physics.restitution,
     )
     art = _build_hand(scene, root_pose, physics.friction, physics.restitution)
+    _condition_fingers(art, physics)
     for link in art.get_links():
         for s in link.get_collision_shapes():
             s.set_collision_groups(HAND_GROUPS)
@@ -218,6 +219,28 @@ def _build(om: ObjectModel, root_pose, physics: PhysicsParams, with_table: bool 
             s.set_collision_groups(TABLE_GROUPS)
     obj_ent, obj_rb = (None, None) if om is None else _make_object_entity(scene, om, physics)
     return scene, art, drive, table, obj_ent, obj_rb
+
+
+_NOT_FINGER = ("root_link", "mount_link", "palm_link")
+
+
+def _condition_fingers(art, physics: PhysicsParams) -> None:
+    """Apply the fidelity-study knobs (``finger_mass_scale``, ``finger_inertia_floor``,
+    ``joint_armature``; see :class:`PhysicsParams`) to the finger links and joints. At their
+    defaults (1, 0, 0) nothing is touched."""
+    m, floor, arm = physics.finger_mass_scale, physics.finger_inertia_floor, physics.joint_armature
+    if not (m > 0):
+        raise ValueError(f"PhysicsParams.finger_mass_scale must be positive, got {m}")
+    if m != 1.0 or floor > 0:
+        for link in art.get_links():
+            if link.get_name().endswith(_NOT_FINGER):
+                continue
+            link.set_mass(float(link.get_mass() * m))
+            inertia = np.asarray(link.get_inertia(), float) * m
+            link.set_inertia(np.maximum(inertia, floor).astype(np.float32))
+    if arm > 0:
+        for j in art.get_active_joints():
+            j.set_armature(np.array([arm], np.float32))
 
 
 @functools.lru_cache(maxsize=8)
