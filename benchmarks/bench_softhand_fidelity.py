@@ -14,10 +14,7 @@ Writes ``benchmarks/results/softhand_fidelity.json``. Usage:
 from __future__ import annotations
 
 import argparse
-import json
-import platform
 import time
-from pathlib import Path
 
 import numpy as np
 
@@ -61,7 +58,7 @@ def main() -> dict:
 
     from tqdm import tqdm
 
-    from pacman_lab.core.paths import REPO_ROOT
+    from pacman_lab.core.report import write_benchmark
     from pacman_lab.softhand_grasping.physics import PhysicsParams
     from pacman_lab.softhand_grasping.trial import resolve_object, simulate_grasp
 
@@ -89,11 +86,7 @@ def main() -> dict:
             print(f"{obj:6s} {label:30s} stable {rows[label]['stable']:2d}/{len(outs)}  agree "
                   f"{rows[label]['agreement_with_reference']:.2f}  sim/cpu {rows[label]['sim_to_cpu']:.1f}", flush=True)
         result["objects"][obj] = {"parts": len(om.parts), "source": om.source, "rows": rows}
-    result["machine"] = {"platform": platform.platform(), "processor": platform.processor()}
-    result["duration_s"] = time.perf_counter() - t_start
-    out = REPO_ROOT / "benchmarks" / "results" / "softhand_fidelity.json"
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(result, indent=1))
+    out = write_benchmark("softhand_fidelity", result, duration_s=time.perf_counter() - t_start)
     print(f"wrote {out}")
     return result
 

@@ -33,7 +33,7 @@ def main() -> dict:
     ap.add_argument("--repeats", type=int, default=3)
     args = ap.parse_args()
 
-    from pacman_lab.core.paths import REPO_ROOT
+    from pacman_lab.core.report import write_benchmark
     from pacman_lab.sim.batch import run_batch
     from pacman_lab.softhand_grasping import _trial_input
     from pacman_lab.softhand_grasping.physics import PhysicsParams
@@ -87,9 +87,7 @@ def main() -> dict:
                  "number down); sim_to_cpu divides by this process's CPU time, i.e. the speed on a core "
                  "of its own. Same postures in both settings: compare the statuses for fidelity."),
     }
-    out = REPO_ROOT / "benchmarks" / "results" / "softhand_grasping.json"
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(result, indent=1))
+    write_benchmark("softhand_grasping", result)
     print(json.dumps(result, indent=1))
     return result
 

@@ -105,3 +105,15 @@ def test_checks_split_invariants_from_claims():
     assert "does not hold here: claim_mvbb_beats_old" in md
     with pytest.raises(AssertionError, match="invariants that do not hold: energy conserved"):
         assert_checks({"energy conserved": False, "claim_x": True})
+
+
+def test_write_benchmark_adds_provenance(monkeypatch, tmp_path):
+    from pacman_lab.core import paths
+    from pacman_lab.core.report import write_benchmark
+
+    monkeypatch.setattr(paths, "REPO_ROOT", tmp_path)
+    path = write_benchmark("demo", {"ratio": np.float64(2.5), "rows": [np.int64(3)]}, duration_s=1.234)
+    assert path == tmp_path / "benchmarks" / "results" / "demo.json"
+    body = json.loads(path.read_text())
+    assert body["ratio"] == 2.5 and body["rows"] == [3]
+    assert body["provenance"]["duration_s"] == 1.23 and "git_commit" in body["provenance"]

@@ -113,6 +113,18 @@ def provenance(mode: str | None = None, seed: int | None = None, duration_s: flo
     return out
 
 
+def write_benchmark(name: str, data: dict, duration_s: float | None = None) -> Path:
+    """Write ``benchmarks/results/<name>.json``: ``data`` plus a ``provenance`` entry (version,
+    commit, machine, libraries, date, duration), so every ratio carries the run it came from."""
+    from .paths import REPO_ROOT
+
+    path = REPO_ROOT / "benchmarks" / "results" / f"{name}.json"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    body = {**to_jsonable(data), "provenance": provenance(duration_s=duration_s)}
+    path.write_text(json.dumps(body, indent=1))
+    return path
+
+
 def provenance_markdown(prov: dict) -> str:
     rows = [(k, v if not isinstance(v, dict) else ", ".join(f"{a} {b}" for a, b in v.items()))
             for k, v in prov.items()]
