@@ -329,7 +329,7 @@ def test_hand_to_hand_exchange_pose_is_035_above_the_table(fig4):
 def vito():
     from pacman_lab.handoff_planning.robot import VitoPlanner
 
-    return VitoPlanner(seed=0, n_seed_samples=300)
+    return VitoPlanner(seed=0)  # the chapter's IK seed table (600 samples): exp2's plan needs it
 
 
 def test_ik_round_trips(vito):
@@ -436,7 +436,7 @@ def test_experiment_database_and_experiment2_plan(vito):
     T_s, T_g = resting("side", *spec["start"], vito.table_z), resting("side", *spec["goal"], vito.table_z)
     s, g = conversion.cartesian_to_semantic(snap, T_s), conversion.cartesian_to_semantic(snap, T_g)
     G = graph.build_graph(snap)
-    cp = conversion.plan_and_convert(G, snap, vito, s, g, T_s, T_g)
+    cp = conversion.plan_and_convert(G, snap, vito, s, g, T_s, T_g, end_over_end=True)
     assert cp.plan.uses_intermediate(TABLE)
     assert [names[x.g] for x in cp.plan.states][1].startswith("SideRightHand")
     assert [names[x.g] for x in cp.plan.states][-2].startswith("SideLeftHand")
@@ -482,3 +482,80 @@ def test_time_scale_limits_speed_and_acceleration():
     assert speed.max() <= vmax + 1e-9
     assert np.max(np.abs(np.diff(speed))) / dt <= amax * 1.01
     assert np.all(np.max(np.abs(np.diff(np.vstack([path[0], q]), axis=0)), axis=1) <= vmax * dt + 1e-9)
+
+
+# ------------------------------------------------------------------ issue 5, session 2: physical execution fixes
+def test_floor_is_an_obstacle_beside_the_table(vito):
+    """SAPIEN's ground (z = 0) is in the planner's model: an arm below it, off the table, collides."""
+    q0 = vito.home()
+    down = builders.frame([0, 0, -1.0], [0, -1.0, 0], (-0.35, -0.45, -0.04))  # off the table (x > -0.51), below z = 0
+    q, ok = vito.ik(LEFT, down, q0)
+    assert ok
+    free, pairs = vito.collision_free(q, return_pairs=True)
+    assert not free and any("table_floor" in p for p in pairs)
+    assert vito.collision_free(q0)  # the home pose, hands above the table, is clear of it
+
+
+def test_straight_line_keeps_the_palm_on_the_segment(vito):
+    q0 = vito.home()
+    T_a = vito.kin.frame_pose(q0, vito.palm_frame(RIGHT))
+    T_b = T_a.copy()
+    T_b[:3, 3] += (0.0, -0.10, -0.08)
+    path = vito.straight_line(RIGHT, q0, T_b)
+    assert path is not None and np.allclose(path[0], q0)
+    assert np.max(np.abs(np.diff(path, axis=0))) <= 0.02 + 1e-9
+    d = T_b[:3, 3] - T_a[:3, 3]
+    for q in path:
+        p = vito.kin.frame_pose(q, vito.palm_frame(RIGHT))[:3, 3] - T_a[:3, 3]
+        off = p - d * np.clip(p @ d / (d @ d), 0, 1)
+        assert np.linalg.norm(off) < 0.005  # within 5 mm of the line, also between IK waypoints
+    assert np.allclose(vito.kin.frame_pose(path[-1], vito.palm_frame(RIGHT))[:3, 3], T_b[:3, 3], atol=2e-3)
+    far = T_a.copy()
+    far[:3, 3] = (-3.0, 0.0, 0.5)  # out of reach
+    why = []
+    assert vito.straight_line(RIGHT, q0, far, why=why) is None
+    assert why and (why[0][0] == "ik failed" or why[0][0].startswith("jump"))
+
+
+def test_close_before_open_and_symmetric_pose_error():
+    from pacman_lab.handoff_planning import execution
+    from pacman_lab.handoff_planning.chapter import _close_before_open
+    from pacman_lab.handoff_planning.experiment_db import FLIP
+
+    good = [{"kind": "close", "arm": LEFT, "leg": 1, "holder": RIGHT}, {"kind": "open", "arm": RIGHT, "leg": 1, "holder": LEFT}]
+    bad = [{"kind": "open", "arm": RIGHT, "leg": 1, "holder": LEFT}, {"kind": "close", "arm": LEFT, "leg": 1, "holder": None}]
+    assert _close_before_open(good) and not _close_before_open(bad)
+    T = np.eye(4)
+    T[:3, 3] = (0.1, 0.2, 0.3)
+    # the cylinder turned end over end is the same physical pose
+    assert execution.pose_error(T @ FLIP, T) == pytest.approx((0.0, 0.0), abs=1e-7)
+    assert execution.pose_error(T @ FLIP, T, end_over_end=False)[1] == pytest.approx(np.pi)
+
+
+def test_experiment1_plan_is_the_papers_aerial_handoff(vito):
+    """Sec. VI-B, Exp. 1: right top grasp, aerial handoff in the shared workspace to a left bottom
+    grasp, put down in the left workspace (on the face the hand leaves free: the same physical pose)."""
+    from pacman_lab.handoff_planning import experiment_db as ed
+    from pacman_lab.handoff_planning.chapter import EXPERIMENTS, _nearest_symmetric_goal, resting
+
+    az = (np.pi / 2, 3 * np.pi / 2)
+    synth = [ed.SynthesisResult(k, a, builders.hand_grasp_pose(k, a), False, "not simulated", np.zeros(33), 0.0,
+                                np.linalg.inv(builders.hand_grasp_pose(k, a)), 0.0, 0.0)
+             for k in ed.KINDS for a in az]
+    snap, _ = ed.experiment_snapshot(ed.ExperimentDBParams(azimuths=az), synth=synth)
+    spec = EXPERIMENTS["exp1"]
+    T_s, T_g = resting("bottom", *spec["start"], vito.table_z), resting("bottom", *spec["goal"], vito.table_z)
+    s, g = conversion.cartesian_to_semantic(snap, T_s), conversion.cartesian_to_semantic(snap, T_g)
+    G = graph.build_graph(snap)
+    g2, T_g2 = _nearest_symmetric_goal(G, snap, s, g, T_g)
+    assert snap.grasps[g.g].name == "BottomTable" and snap.grasps[g2.g].name == "TopTable"
+    assert planner.plan(G, s, g2).cost < planner.plan(G, s, g).cost  # the aerial handoff is the shorter
+    from pacman_lab.handoff_planning import execution
+
+    assert execution.pose_error(T_g2, T_g) == pytest.approx((0.0, 0.0), abs=1e-7)
+    names = [snap.grasps[x.g].name for x in planner.plan(G, s, g2).states]
+    # right top grasp, then straight to a left-hand grasp: an aerial handoff, no table in between
+    # (which left grasp depends on the transition check; with the simulated grasps, the bottom one)
+    k = max(i for i, n in enumerate(names) if n.startswith("TopRightHand"))
+    assert names[1].startswith("TopRightHand") and "LeftHand" in names[k + 1]
+    assert not any(n.endswith("Table") for n in names[1:-1])

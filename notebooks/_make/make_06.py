@@ -26,8 +26,9 @@ aerial handoff or by using the table as a *non-movable end-effector*.
   execution in SAPIEN, the object moved by contact and friction only; the outcome is measured;
 * beyond the paper (its Sec. VII): quality-aware arc costs and an execution monitor.
 
-Run time: fast mode about 1 minute on 2 cores (25 random databases, two grasp azimuths per
-grasp type, faster arm motions); paper mode about 3 minutes (200 random databases, four azimuths).
+Run time: fast mode about 2-3 minutes on 2 cores (25 random databases, two grasp azimuths per
+grasp type, both experiments executed); paper mode about 4 minutes (200 random databases, four
+azimuths).
 """),
     code("""
 from IPython.display import Markdown, display
@@ -115,9 +116,16 @@ figs["exp2_plan"]
     md("""
 ## Execution in SAPIEN (Sec. IV-E)
 
-RRT-Connect (OMPL) joint paths, collision-checked against the other arm, the torso, the table
-and the carried object; the SoftHand closes by its synergy; the object is a free rigid body.
-The plot shows where the cylinder went; the animation replays the run.
+Free motions: the joint-space line if it is collision-free, else RRT-Connect (OMPL), checked
+against the other arm, the torso, the table, the floor and the object. Approaches, lifts,
+carries with the object in hand, put-downs and retreats follow straight palm lines on one IK
+branch, found already during the conversion (Sec. IV-D's local IK search, continued along the
+motion). The SoftHand closes by its synergy; a handoff closes the second hand before the first
+opens; the object is a free rigid body. The table gives the object's deviation from the
+planned pose at the end of each leg (one grasp transition each), then where it went over time.
+"""),
+    code("""
+display(Markdown(results.tables()["legs"]))
 """),
     code("""
 for name in params.execute_experiments:
@@ -138,9 +146,11 @@ display(Markdown(results.discussion()))
     md("""
 ## Results check
 
-Fast mode: invariants (verified plans, BFS agreement, validation errors, IK-feasible experiment
-plans, a measured execution). Paper mode adds the paper's claims, including that the cylinder
-ends within 2 cm and 10 deg of the target.
+Asserted: verified plans, BFS agreement, validation errors, IK-feasible experiment plans, the
+paper's behaviours (Exp. 1 an aerial handoff, Exp. 2 the table as temporary support), a handoff
+closing the second hand before the first opens, a measured execution. Reported, not asserted
+(keys starting with "measured"): each leg's object deviation and the final error against the
+2 cm / 10 deg tolerance.
 """),
     *closing_cells(),
 ]

@@ -37,9 +37,27 @@ FIG8 = (State(builders.TABLE, 2, 3), State(builders.TABLE, 2, 1))  # lying, righ
 EXPERIMENTS = {
     "exp1": {"kind": "bottom", "start": (-0.85, 0.33, 45.0), "goal": (-0.85, -0.33, 45.0),
              "paper": "A.6 Sec. VI-B, Fig. 12 (standing cylinder)"},
-    "exp2": {"kind": "side", "start": (-0.85, 0.33, 45.0), "goal": (-0.85, -0.33, 45.0),
+    "exp2": {"kind": "side", "start": (-0.85, 0.33, 90.0), "goal": (-0.85, -0.33, 90.0),
              "paper": "A.6 Sec. VI-B, Fig. 13 (cylinder lying on its side)"},
 }
+
+
+TOL_POSITION = 0.02  # m, issue 5's success tolerance on the final object position (the paper: videos only)
+TOL_ANGLE_DEG = 10.0  # deg, the same for the axis direction
+
+
+def _close_before_open(segments: list[dict]) -> bool:
+    """Every hand-to-hand leg closes the receiving hand before the giving hand opens (Sec. IV-D)."""
+    by_leg: dict = {}
+    for k, sg in enumerate(segments):
+        by_leg.setdefault(sg.get("leg"), []).append((k, sg))
+    for segs in by_leg.values():
+        closes = {sg["arm"]: k for k, sg in segs if sg["kind"] == "close"}
+        for k, sg in segs:
+            if sg["kind"] == "open" and sg.get("holder") is not None:  # another hand takes over
+                if closes.get(sg["holder"], np.inf) > k:
+                    return False
+    return True
 
 
 @dataclass(frozen=True)
@@ -139,6 +157,11 @@ class Results:
                          (f"{100 * e['execution']['position_error_m']:.1f} cm / {e['execution']['angle_error_deg']:.0f} deg"
                           if e.get("execution") else "-")])
         out["experiments"] = markdown_table(["experiment", "plan", "IK re-plans", "IK s", "OMPL s", "final error"], rows)
+        leg_rows = [[name, l["leg"] + 1, l["step"], f"{100 * l['end_deviation_m']:.1f}", f"{100 * l['max_deviation_m']:.1f}",
+                     "yes" if l["end_deviation_m"] <= TOL_POSITION else "no"]
+                    for name, e in self.experiments.items() for l in (e.get("execution") or {}).get("legs", [])]
+        out["legs"] = markdown_table(["experiment", "leg", "step", "object deviation at the end (cm)", "worst (cm)",
+                                      f"<= {100 * TOL_POSITION:.0f} cm"], leg_rows)
         out["fig4_plans"] = markdown_table(
             ["figure", "start", "target", "plan", "cost", "independent check"],
             [[k, self.fig4[k]["start"], self.fig4[k]["target"], " -> ".join(self.fig4[k]["states"]), self.fig4[k]["cost"],
@@ -166,15 +189,27 @@ class Results:
         for name in self.params["plan_experiments"]:
             e = self.experiments.get(name, {})
             c[f"{name}: IK-feasible plan found"] = bool(e.get("plan_names"))
+        if "exp1" in self.params["plan_experiments"]:
+            # Sec. VI-B: right top grasp, aerial handoff in the shared workspace to a left bottom grasp
+            names = self.experiments.get("exp1", {}).get("plan_names", [])
+            c["exp1 plans the paper's aerial handoff (right top -> left bottom, shared workspace)"] = any(
+                a.startswith("TopRightHand") and b.startswith("BottomLeftHand") and b.endswith("/Shared")
+                for a, b in zip(names[:-1], names[1:]))
+        if "exp2" in self.params["plan_experiments"]:
+            c["exp2 uses the table as temporary support (Sec. VI-B)"] = self.experiments.get("exp2", {}).get("uses_table", False)
         for name in self.params["execute_experiments"]:
-            ex = self.experiments.get(name, {}).get("execution")
+            e = self.experiments.get(name, {})
+            ex = e.get("execution")
             c[f"{name}: executed in SAPIEN, outcome measured"] = bool(ex) and np.isfinite(ex["position_error_m"])
-        if mode == "paper":
-            c["claim: exp2 uses the table as temporary support (Sec. VI-B)"] = self.experiments.get("exp2", {}).get("uses_table", False)
-            for name in self.params["execute_experiments"]:
-                ex = self.experiments.get(name, {}).get("execution") or {}
-                # The paper's robot did the task; whether ours does is measured and reported, not assumed.
-                c[f"claim: {name} ends within 2 cm and 10 deg of the target"] = bool(ex.get("success"))
+            if e.get("segments"):
+                c[f"{name}: each handoff closes the second hand before the first opens"] = _close_before_open(e["segments"])
+            if ex:
+                # whether the physics carries the can is measured and reported, not assumed
+                for leg in ex.get("legs", []):
+                    c[f"measured: {name} leg {leg['leg'] + 1} ({leg['step']}): object {100 * leg['end_deviation_m']:.1f} cm "
+                      f"off the planned pose (<= {100 * TOL_POSITION:.0f} cm)"] = leg["end_deviation_m"] <= TOL_POSITION
+                c[f"measured: {name} final error {100 * ex['position_error_m']:.1f} cm, {ex['angle_error_deg']:.1f} deg "
+                  f"(<= {100 * TOL_POSITION:.0f} cm, {TOL_ANGLE_DEG:.0f} deg)"] = bool(ex.get("success"))
         return c
 
     def discussion(self) -> str:
@@ -205,15 +240,23 @@ class Results:
                 continue
             s = (f"**{name}.** Plan: {' -> '.join(e['plan_names'])} ({e['replans']} IK re-plans). "
                  f"{'The table is used as temporary support' if e['uses_table'] else 'No intermediate table'}.")
-            if name == "exp1" and e["uses_table"]:
-                s += (" The paper performed an aerial handoff here (right top grasp, left bottom grasp). In our "
-                      "database, as in Fig. 4 (g6 has no transition to g3), a bottom grasp cannot put the cylinder "
-                      "down upright, so the planner goes through the table instead.")
+            if name == "exp1":
+                s += (" The paper performed an aerial handoff here (right top grasp, left bottom grasp). As in "
+                      "Fig. 4 (g6 has transitions to g1 but not to g3), a hand holding the cylinder by its bottom "
+                      "face can put it down only on its top face; the cylinder being symmetric end over end, that "
+                      "is the same physical target, so the goal is the cheaper of the two table states"
+                      + (" and the plan is the paper's aerial handoff." if not e["uses_table"] else
+                         "; the planner still went through the table."))
             ex = e.get("execution")
             if ex:
                 s += (f" In SAPIEN the cylinder ended {100 * ex['position_error_m']:.1f} cm and "
                       f"{ex['angle_error_deg']:.0f} deg from the target after {ex['segments_done']} of "
                       f"{ex['segments_total']} segments ({'success' if ex['success'] else 'failure'}).")
+                legs = ex.get("legs", [])
+                if legs:
+                    s += " Object deviation from the planned pose at the end of each leg: " + "; ".join(
+                        f"{l['leg'] + 1}) {l['step']}: {100 * l['end_deviation_m']:.1f} cm (worst {100 * l['max_deviation_m']:.1f})"
+                        for l in legs) + "."
                 if ex["monitor_events"]:
                     ev = ex["monitor_events"][0]
                     s += (f" The monitor saw the object {100 * ev['deviation_m']:.0f} cm off the expected pose after "
@@ -226,7 +269,19 @@ class Results:
             "**Differences.** Our table is centred in front of the robot (the MODEL-FACTS table centre leaves the "
             "original Left workspace off the table); the workspaces are narrowed to where both arms are dexterous. "
             "Object size and mass are ours (the paper gives none). Physical carrying depends on the SoftHand "
-            "grasps holding the cylinder; where they do not, the execution fails and this is reported, not hidden.")
+            "grasps holding the cylinder; where they do not, the execution fails and this is reported, not hidden. "
+            "What made the left-hand legs fail before, found with probes: the planner had no floor (RRT swung the "
+            "left forearm below the ground, where SAPIEN's ground stopped it); OMPL checked edges every 0.07 rad "
+            "(7 cm at the hand); approaches were joint-space lines between IK branches; and exchange configurations "
+            "on another IK branch than the carry's start, or on a joint limit, left no straight carry, lift or "
+            "retreat, so the arm reconfigured with the can in hand and flung it. Now approaches, lifts, carries, "
+            "put-downs and retreats are straight palm lines on one IK branch, found during the conversion, and a "
+            "holding hand is placed through the database's measured in-hand pose; a hand that takes the can from "
+            "the table shifts its approach onto the observed can, and a put-down goes on down until the can touches "
+            "the table. What still moves the can: the release, where SoftHand fingers stay curled after the synergy "
+            "is off (exp1: the left index finger at 0.7 rad, hooked round the rim; exp2: the right thumb pressed on "
+            "the table) and drag or flick the can on the retreat; and the left side grasp of the lying can (a grasp "
+            "the A.1 trial rated 0.05: it drifted 3-6 cm there too), which lets it slip on the lift.")
         return "\n\n".join(lines)
 
 
@@ -315,6 +370,28 @@ def _behaviour(db, plan_states) -> list[str]:
     return out
 
 
+def _nearest_symmetric_goal(G, snap, s, g, T_g):
+    """The goal state (and object frame) of least plan cost among the table grasps that give
+    the same physical pose of the end-over-end symmetric cylinder (``experiment_db.FLIP``)."""
+    from .experiment_db import FLIP
+
+    T_alt = T_g @ np.linalg.inv(FLIP)
+    try:
+        g_alt = conversion.cartesian_to_semantic(snap, T_alt)
+    except conversion.ConversionError:
+        return g, T_g
+    costs = []
+    for cand, T in ((g, T_g), (g_alt, T_alt)):
+        try:
+            costs.append((planner.plan(G, s, cand).cost, cand.g != g.g, cand, T))
+        except planner.NoPathError:
+            pass
+    if not costs:
+        return g, T_g
+    _, _, cand, T = min(costs, key=lambda c: c[:2])
+    return cand, T
+
+
 def run(params: Params, out: Path | None = None, progress: bool = True) -> Results:
     import tempfile
 
@@ -357,8 +434,13 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> Resul
             T_g = resting(spec["kind"], *spec["goal"], robot.table_z)
             try:
                 s, g = conversion.cartesian_to_semantic(snap, T_s), conversion.cartesian_to_semantic(snap, T_g)
+                # the cylinder is symmetric end over end: standing on its top face is the same
+                # physical target as standing on its bottom face (Sec. VI-B, Exp. 1: the left
+                # hand takes it from the bottom and puts it down "with a similar orientation",
+                # which Fig. 4's transitions allow only onto the face the hand does not cover)
+                g, T_g = _nearest_symmetric_goal(G, snap, s, g, T_g)
                 t = time.perf_counter()
-                cp = conversion.plan_and_convert(G, snap, robot, s, g, T_s, T_g, seed=params.seed)
+                cp = conversion.plan_and_convert(G, snap, robot, s, g, T_s, T_g, seed=params.seed, end_over_end=True)
             except (conversion.ConversionError, planner.NoPathError) as err:
                 e["error"] = str(err)
                 log(f"[A.6] {name}: {err}")
@@ -396,7 +478,7 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> Resul
                 T_obs = np.asarray(r.monitor_events[0]["observed"], float)
                 try:
                     s2 = conversion.cartesian_to_semantic(snap, T_obs)
-                    p2 = conversion.plan_and_convert(G, snap, robot, s2, g, T_obs, T_g, seed=params.seed)
+                    p2 = conversion.plan_and_convert(G, snap, robot, s2, g, T_obs, T_g, seed=params.seed, end_over_end=True)
                     e["replan_from_observed"] = f"{s2} -> " + " -> ".join(
                         f"{snap.grasps[x.g].name}/{snap.workspaces[x.w].name}" for x in p2.plan.states[1:])
                 except (conversion.ConversionError, planner.NoPathError) as err:

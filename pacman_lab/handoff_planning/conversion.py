@@ -34,6 +34,8 @@ from .graph import State
 from .planner import NoPathError, Plan, plan
 
 EXCHANGE_Z_HANDOFF = 0.35  # m above the table top (original planner; MODEL-FACTS)
+FLIP = np.diag([1.0, -1.0, -1.0, 1.0])  # half turn about the object's x axis (experiment_db.FLIP)
+PLACE_LIFT = 0.08  # m, straight vertical lift before a put-down (execution.LIFT)
 EXCHANGE_Z_TABLE = 0.06  # m (original planner, object frame height of their cylinder on the table)
 
 
@@ -143,6 +145,7 @@ class Exchange:
     q: np.ndarray  # whole-robot configuration with the involved arms at their final grasp poses
     q_approach: dict[int, np.ndarray]  # per involved hand: configuration at the approach start
     tries: int
+    lines: dict = field(default_factory=dict)  # per hand: straight palm-line paths from q (see _hand_ik)
 
     def to_dict(self):
         return {"step": str(self.step), "T_obj": self.T_obj.tolist(), "tries": self.tries}
@@ -166,6 +169,20 @@ def palm_pose(db: Snapshot, grasp_id: int, T_obj: np.ndarray, waypoint: int = -1
     return T_obj @ pose_mat(db.grasps[grasp_id].ee_trajectory[waypoint])
 
 
+def held_palm_pose(db: Snapshot, grasp_id: int, T_obj: np.ndarray, waypoint: int = -1) -> np.ndarray:
+    """World palm pose of a hand that *holds* the object by ``grasp_id`` with the object at
+    ``T_obj``: through the grasp's stored final in-hand object pose (Sec. III-B), not the
+    approach's nominal one. A closing SoftHand pulls the can up to 2.5 cm off the nominal pose
+    (A.1 trials); placing or handing over by the nominal pose put it that far off the planned
+    spot (measured: 1.5-1.7 cm in every carried segment). ``waypoint`` 0: the approach start
+    in the same relation (the retreat after a release)."""
+    g = db.grasps[grasp_id]
+    T_fin = T_obj @ np.linalg.inv(pose_mat(g.object_in_hand))
+    if waypoint in (-1, len(g.ee_trajectory) - 1):
+        return T_fin
+    return T_fin @ np.linalg.inv(pose_mat(g.ee_trajectory[-1])) @ pose_mat(g.ee_trajectory[waypoint])
+
+
 def resting_pose(db: Snapshot, table_grasp: int, xy, yaw: float, table_z: float) -> np.ndarray:
     """Object pose on the table for a table grasp, at ``xy`` rotated by ``yaw`` about the normal."""
     T_table = np.eye(4)
@@ -174,20 +191,92 @@ def resting_pose(db: Snapshot, table_grasp: int, xy, yaw: float, table_z: float)
     return T_table @ pose_mat(db.grasps[table_grasp].object_in_hand)
 
 
-def _hand_ik(robot: DualArm, db: Snapshot, ee: int, gid: int, T_obj, q_seed, holding=()):
-    """IK of the approach start and the final grasp pose of hand ``ee``; (q_final, q_approach) or None.
+def _hand_ik(robot: DualArm, db: Snapshot, ee: int, gid: int, T_obj, q_seed, holding=(), lift: float = 0.0):
+    """IK of the final grasp pose and the approach start of hand ``ee``: (q_final, q_approach,
+    lines) or None. ``lines`` holds the joint paths of the straight palm lines the execution
+    follows, each starting at q_final: ``"approach"`` (to the approach start, the grasp's stored
+    trajectory; executed backwards to grasp and forwards to retreat) and, with ``lift`` > 0 (a
+    hand that puts the object on the table), ``"lift"`` (straight up by ``lift`` m).
 
-    Solutions must be collision-free (robot, table, object; the hands in ``holding`` may touch it)."""
+    Solutions must be collision-free (robot, table, object; the hands in ``holding`` may touch
+    it), and the straight lines must exist on the final configuration's IK branch: a final
+    configuration from which the approach needs an IK branch change was executed as a
+    joint-space line that swept the hand through the can (measured, exp1)."""
     hold = tuple(holding) + (ee,)
-    q_fin, ok = robot.ik(ee, palm_pose(db, gid, T_obj, -1), q_seed,
-                         valid=lambda q: robot.collision_free(q, T_obj, holding=hold))
+    T_fin, T_app = palm_pose(db, gid, T_obj, -1), palm_pose(db, gid, T_obj, 0)
+    line_fn = getattr(robot, "straight_line", None)
+    found: dict = {}
+
+    def valid(q):
+        if not robot.collision_free(q, T_obj, holding=hold):
+            return False
+        if line_fn is None:
+            return True
+        lines = {"approach": line_fn(ee, q, T_app, lambda x: robot.collision_free(x, T_obj, holding=hold))}
+        if lift > 0:
+            T_up = T_fin.copy()
+            T_up[2, 3] += lift
+            lines["lift"] = line_fn(ee, q, T_up, lambda x: robot.collision_free(x, T_obj, holding=hold))
+        if any(v is None for v in lines.values()) or not robot.collision_free(lines["approach"][-1], T_obj, holding=tuple(holding)):
+            return False
+        found[np.asarray(q, float).tobytes()] = lines
+        return True
+
+    q_fin, ok = robot.ik(ee, T_fin, q_seed, valid=valid)
     if not ok:
         return None
-    q_app, ok = robot.ik(ee, palm_pose(db, gid, T_obj, 0), q_fin,
-                         valid=lambda q: robot.collision_free(q, T_obj, holding=tuple(holding)))
+    if line_fn is not None:
+        lines = found[np.asarray(q_fin, float).tobytes()]
+        return q_fin, lines["approach"][-1].copy(), lines
+    q_app, ok = robot.ik(ee, T_app, q_fin, valid=lambda q: robot.collision_free(q, T_obj, holding=tuple(holding)))
     if not ok:
         return None
-    return q_fin, q_app
+    return q_fin, q_app, {}
+
+
+def _carry_ik(robot: DualArm, db: Snapshot, ee: int, gid: int, T_obj, q_from, onto_table: bool):
+    """The holding hand ``ee`` carries the object from configuration ``q_from`` (the start of its
+    carry) to the exchange pose ``T_obj`` on straight palm lines of the current IK branch (the
+    local IK search of Sec. IV-D, continued along the motion): across at the carrying height
+    and, onto the table, straight down. Returns (q_final, q_approach, lines) as
+    :func:`_hand_ik`, with ``lines["carry"]`` (and ``lines["down"]``), or None.
+
+    An exchange configuration chosen by IK alone was often on another branch than the one the
+    can was picked up on; the arm then had to reconfigure with the can in hand, and every such
+    joint-space or RRT motion flung or dropped it (measured: exp1 left put-down, exp2 right
+    put-down)."""
+    line_fn = robot.straight_line
+    T_fin, T_app = held_palm_pose(db, gid, T_obj, -1), held_palm_pose(db, gid, T_obj, 0)
+    rel = np.linalg.inv(T_fin) @ T_obj  # the object in the palm frame, constant while carried
+    palm = robot.palm_frame(ee)
+    floor = robot.table_z + min(robot.object_radius, robot.object_height / 2) - 0.01
+
+    def carried(x):
+        T = robot.kin.frame_pose(x, palm) @ rel
+        return T[2, 3] >= floor and robot.collision_free(x, T, holding=(ee,), moving=ee)
+
+    T_from = robot.kin.frame_pose(q_from, palm)
+    lines = {}
+    if onto_table:
+        T_top = T_fin.copy()
+        T_top[2, 3] += max(PLACE_LIFT, T_from[2, 3] - T_fin[2, 3])
+        lines["carry"] = line_fn(ee, q_from, T_top, carried, n=31)
+        if lines["carry"] is None:
+            return None
+        lines["down"] = line_fn(ee, lines["carry"][-1], T_fin, carried)
+        if lines["down"] is None:
+            return None
+        q_fin = lines["down"][-1].copy()
+    else:
+        lines["carry"] = line_fn(ee, q_from, T_fin, carried, n=31)
+        if lines["carry"] is None:
+            return None
+        q_fin = lines["carry"][-1].copy()
+    # the retreat after the release: back along the grasp's approach (the hand may touch the object)
+    lines["approach"] = line_fn(ee, q_fin, T_app, lambda x: robot.collision_free(x, T_obj, holding=(ee,), moving=ee))
+    if lines["approach"] is None:
+        return None
+    return q_fin, lines["approach"][-1].copy(), lines
 
 
 def candidate_orientations(db: Snapshot, robot: DualArm, hands: list[tuple[int, int]], point, rng, n: int):
@@ -224,13 +313,22 @@ def _azimuths(n: int) -> np.ndarray:
 
 
 def exchange_pose(db: Snapshot, robot: DualArm, step: Step, q: np.ndarray, rng, fixed_T: np.ndarray | None = None,
-                  extra_hands: list[tuple[int, int]] = (), max_tries: int = 12) -> Exchange | None:
+                  extra_hands: list[tuple[int, int]] = (), max_tries: int = 12,
+                  T_ref: np.ndarray | None = None, carry_from: np.ndarray | None = None,
+                  end_over_end: bool = False) -> Exchange | None:
     """Object pose + IK for a transition ``step`` (None if the local IK search fails).
 
     ``fixed_T``: the object does not move (initial or target pose, or resting where it was
     put): only the IK of the involved hands is solved. ``extra_hands``: further (ee, grasp)
     that must reach the same pose (e.g. the hand that picks up again after a table
-    placement)."""
+    placement). ``T_ref``: the object's current pose; an aerial exchange then keeps its
+    orientation up to a turn about the vertical (else: random orientations, best aligned first).
+    ``carry_from``: the configuration where the giving hand starts carrying the object here
+    (its arm solved by :func:`_carry_ik`, on straight lines from there). ``end_over_end``: the
+    object is also symmetric under a half turn about a diameter (a cylinder): the same
+    physical pose is tried with its frame turned over too, which takes the same grasp with the
+    hand turned round (measured, exp2: every right-hand pick of the lying can had a joint
+    within 0.03 rad of its limit, and no straight carry left from there)."""
     hands = [(s.e, s.g) for s in (step.src, step.dst) if robot.movable(s.e)]
     table = [s for s in (step.src, step.dst) if not robot.movable(s.e)]
     w = db.workspaces[step.dst.w]
@@ -240,26 +338,58 @@ def exchange_pose(db: Snapshot, robot: DualArm, step: Step, q: np.ndarray, rng, 
         # the object does not move; for a symmetric object every rotation about its axis is
         # the same physical pose, so the grasp may be taken at any azimuth
         poses = [fixed_T] if sym is None else [fixed_T @ _axis_rotation(sym, a) for a in _azimuths(max_tries)]
+        if end_over_end:
+            poses += [P @ FLIP for P in poses]
     elif table:
-        poses = [resting_pose(db, table[0].g, c, y, robot.table_z) for y in _azimuths(max_tries)]
+        # put down: 2 x max_tries turns about the table normal (15 deg at the default); the
+        # carry there and the next hand's grasp both have to exist (exp2: 2 of 12 turns had
+        # the carry, none of them the left hand's grasp)
+        poses = [resting_pose(db, table[0].g, c, y, robot.table_z) for y in _azimuths(2 * max_tries)]
+        if end_over_end:
+            poses += [P @ FLIP for P in poses]
     else:
         point = np.array([c[0], c[1], robot.table_z + EXCHANGE_Z_HANDOFF])
         poses = []
-        for R in candidate_orientations(db, robot, hands, point, rng, 4 * max_tries)[:max_tries]:
+        if T_ref is not None:
+            # the object keeps the orientation it is carried in, turned about the vertical only:
+            # tilting a can held from the top while carrying it there flung it off the hand
+            # (measured, exp1 with random orientations: 3.2 m)
+            cands = np.array([_axis_rotation((0, 0, 1), y)[:3, :3] @ T_ref[:3, :3] for y in _azimuths(4 * max_tries)])
+            score = np.zeros(len(cands))
+            for ee, gid in hands:
+                approach_obj = pose_mat(db.grasps[gid].ee_trajectory[-1])[:3, 0]
+                score += np.einsum("kij,j,i->k", cands, approach_obj, robot.preferred_direction(ee, point))
+            ordered = cands[np.argsort(-score)]
+        else:
+            ordered = candidate_orientations(db, robot, hands, point, rng, 4 * max_tries)
+        for R in ordered[:max_tries]:
             T = np.eye(4)
             T[:3, :3], T[:3, 3] = R, point
             poses.append(T)
+    best = None
     for k, T in enumerate(poses):
         qq = q.copy()
         q_app = {}
         ok = True
         done = []
+        lines = {}
         for ee, gid in hands:
-            r = _hand_ik(robot, db, ee, gid, T, qq, holding=done)
+            placing = ee == step.src.e and table  # this hand puts the object on the table
+            picking = ee == step.dst.e and table  # this hand picks it up from the table (then lifts)
+            if ee == step.src.e and carry_from is not None and hasattr(robot, "straight_line"):
+                q_from = qq.copy()
+                q_from[robot.arm_index[ee]] = carry_from[robot.arm_index[ee]]
+                r = _carry_ik(robot, db, ee, gid, T, q_from, bool(table))
+                if r is not None:
+                    qq = qq.copy()
+                    qq[robot.arm_index[ee]] = r[0][robot.arm_index[ee]]
+                    r = (qq, r[1], r[2])
+            else:
+                r = _hand_ik(robot, db, ee, gid, T, qq, holding=done, lift=PLACE_LIFT if (placing or picking) else 0.0)
             if r is None:
                 ok = False
                 break
-            qq, q_app[ee] = r
+            qq, q_app[ee], lines[ee] = r
             done.append(ee)
         if not ok or not robot.collision_free(qq, T, holding=tuple(done)):
             continue
@@ -273,18 +403,36 @@ def exchange_pose(db: Snapshot, robot: DualArm, step: Step, q: np.ndarray, rng, 
                 ok = False
                 break
         if ok:
-            return Exchange(step, T, qq, q_app, k + 1)
-    return None
+            ex = Exchange(step, T, qq, q_app, k + 1, lines)
+            margin = _limit_margin(robot, qq, [ee for ee, _ in hands])
+            if margin >= getattr(robot, "limit_margin", 0.0):
+                return ex
+            # a configuration at a joint limit leaves the next straight lines no room (measured,
+            # exp2: the right hand picked the can with joint 4 at -2.06 of -2.09 rad, and no
+            # carry line to the shared workspace existed): keep looking, keep the best
+            if best is None or margin > best[0]:
+                best = (margin, ex)
+    return None if best is None else best[1]
+
+
+def _limit_margin(robot, q, arms) -> float:
+    """Smallest distance (rad) of the ``arms``' joints from their limits (inf without a model)."""
+    kin = getattr(robot, "kin", None)
+    if kin is None or not arms:
+        return np.inf
+    idx = np.concatenate([robot.arm_index[e] for e in arms])
+    return float(np.min(np.minimum(q[idx] - kin.lower[idx], kin.upper[idx] - q[idx])))
 
 
 def semantic_to_cartesian(db: Snapshot, robot: DualArm, p: Plan, T_start: np.ndarray, T_goal: np.ndarray,
-                          seed: int = 0) -> tuple[CartesianPlan | None, tuple[State, State] | None]:
+                          seed: int = 0, end_over_end: bool = False) -> tuple[CartesianPlan | None, tuple[State, State] | None]:
     """Convert a plan; returns (plan, None) or (None, failing arc) for re-planning."""
     rng = np.random.default_rng(seed)
     steps = simplify(p.states)
     q = robot.home()
     T_cur = T_start.copy()
     moved = False  # has the object left its last known resting pose?
+    carry_from = None  # configuration where the holding hand starts its next carry
     exchanges = []
     for i, st in enumerate(steps):
         if st.kind == "move":
@@ -304,18 +452,24 @@ def semantic_to_cartesian(db: Snapshot, robot: DualArm, p: Plan, T_start: np.nda
         nxt = steps[i + 1] if i + 1 < len(steps) else None
         if fixed is None and dst_table and nxt is not None and nxt.kind == "transition":
             extra = [(nxt.dst.e, nxt.dst.g)] if robot.movable(nxt.dst.e) else []
-        ex = exchange_pose(db, robot, st, q, rng, fixed_T=fixed, extra_hands=extra)
+        ex = exchange_pose(db, robot, st, q, rng, fixed_T=fixed, extra_hands=extra, T_ref=T_cur,
+                           carry_from=carry_from if robot.movable(st.src.e) else None, end_over_end=end_over_end)
         if ex is None:
             return None, (st.src, st.dst)
         exchanges.append(ex)
         q, T_cur, moved = ex.q.copy(), ex.T_obj, False
+        carry_from = None
+        if robot.movable(st.dst.e):  # the new holder carries it on from here (after the lift, from the table)
+            lift = ex.lines.get(st.dst.e, {}).get("lift")
+            carry_from = lift[-1].copy() if lift is not None else ex.q.copy()
         if robot.movable(st.src.e):  # the giving hand lets go and its arm goes back home
             q[robot.arm_index[st.src.e]] = robot.home()[robot.arm_index[st.src.e]]
     return CartesianPlan(p, steps, exchanges, T_start, T_goal), None
 
 
 def plan_and_convert(G: nx.DiGraph, db: Snapshot, robot: DualArm, start: State, target: State,
-                     T_start: np.ndarray, T_goal: np.ndarray, seed: int = 0, max_replans: int = 30) -> CartesianPlan:
+                     T_start: np.ndarray, T_goal: np.ndarray, seed: int = 0, max_replans: int = 30,
+                     end_over_end: bool = False) -> CartesianPlan:
     """Dijkstra, conversion, and re-planning without the arcs whose IK failed (Sec. IV-D)."""
     H = G.copy()
     removed = []
@@ -324,7 +478,7 @@ def plan_and_convert(G: nx.DiGraph, db: Snapshot, robot: DualArm, start: State, 
             p = plan(H, start, target)
         except NoPathError as err:
             raise NoPathError(f"{err} after removing {len(removed)} arcs that failed IK") from None
-        cp, bad = semantic_to_cartesian(db, robot, p, T_start, T_goal, seed=seed)
+        cp, bad = semantic_to_cartesian(db, robot, p, T_start, T_goal, seed=seed, end_over_end=end_over_end)
         if cp is not None:
             p.removed_arcs, p.replans = removed, k
             return cp

@@ -23,7 +23,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import builders
-from .conversion import CartesianPlan, palm_pose
+from .builders import pose_mat
+from .conversion import CartesianPlan, held_palm_pose, palm_pose
 from .database import Snapshot
 from .robot import SIDES, TABLE_CENTRE, TABLE_THICKNESS, VitoPlanner
 
@@ -41,18 +42,25 @@ class Segment:
     holder: int | None = None  # hand carrying the object during the segment (None: object still)
     T_obj_expected: np.ndarray | None = None  # object pose expected at the end of the segment
     plan_time: float = 0.0
+    leg: int | None = None  # index of the plan's exchange (grasp transition) this segment serves
 
     def to_dict(self):
         return {"kind": self.kind, "arm": self.arm, "n": 0 if self.path is None else len(self.path),
-                "holder": self.holder, "plan_time": self.plan_time}
+                "holder": self.holder, "plan_time": self.plan_time, "leg": self.leg}
 
 
 LIFT = 0.08  # m, straight vertical lift after a pick from the table and before a put-down
 
 
 def rrt_connect(robot: VitoPlanner, q_from: np.ndarray, q_to: np.ndarray, arm: int, valid_full, time_limit: float = 5.0,
-                seed: int = 0, resolution: float = 0.005) -> np.ndarray:
-    """OMPL RRT-Connect in the 7-D joint space of ``arm`` (others fixed at ``q_from``)."""
+                seed: int = 0, resolution: float = 0.01) -> np.ndarray:
+    """OMPL RRT-Connect in the 7-D joint space of ``arm`` (others fixed at ``q_from``).
+
+    ``resolution`` (rad): joint-space distance between two validity checks along an edge.
+    OMPL's own setting is a fraction of the space's extent (about 14 rad for an LWR): its
+    earlier value 0.005 meant 0.07 rad between checks, 7 cm at the hand, and paths swept the
+    hand through the 7 cm can between two checks (measured, exp1: the left arm knocked the
+    can 37 cm away on its way to the approach)."""
     from ompl import base as ob
     from ompl import geometric as og
     from ompl import util as ou
@@ -77,7 +85,7 @@ def rrt_connect(robot: VitoPlanner, q_from: np.ndarray, q_to: np.ndarray, arm: i
         return q
 
     ss.setStateValidityChecker(lambda s: bool(valid_full(full(s))))
-    ss.getSpaceInformation().setStateValidityCheckingResolution(resolution)
+    ss.getSpaceInformation().setStateValidityCheckingResolution(resolution / space.getMaximumExtent())
     st, gl = space.allocState(), space.allocState()
     for i in range(n):
         st[i] = float(np.clip(q_from[idx][i], lo[i], hi[i]))
@@ -135,9 +143,11 @@ def time_scale(path: np.ndarray, v_max: float, a_max: float, dt: float):
         yield path[j] + (path[j + 1] - path[j]) * min(u, 1.0), tangent * sd
 
 
-def _carry_fn(robot: VitoPlanner, holder: int, q_grasp: np.ndarray, T_obj_grasp: np.ndarray):
-    """Object pose as a function of q when ``holder`` holds it rigidly (for collision checks)."""
-    T_rel = np.linalg.inv(robot.kin.frame_pose(q_grasp, robot.palm_frame(holder))) @ T_obj_grasp
+def _carry_fn(robot: VitoPlanner, holder: int, q_grasp: np.ndarray, T_obj_grasp: np.ndarray, T_rel=None):
+    """Object pose as a function of q when ``holder`` holds it rigidly (for collision checks and
+    the expected poses). ``T_rel``: the object in the palm frame (default: as at ``q_grasp``)."""
+    if T_rel is None:
+        T_rel = np.linalg.inv(robot.kin.frame_pose(q_grasp, robot.palm_frame(holder))) @ T_obj_grasp
     return lambda q: robot.kin.frame_pose(q, robot.palm_frame(holder)) @ T_rel
 
 
@@ -148,9 +158,10 @@ class Script:
     T_start: np.ndarray
     T_goal: np.ndarray
     plan_time: float
+    legs: list = field(default_factory=list)  # per exchange: its step, as text
 
     def to_dict(self):
-        return {"segments": [s.to_dict() for s in self.segments], "plan_time": self.plan_time}
+        return {"segments": [s.to_dict() for s in self.segments], "plan_time": self.plan_time, "legs": self.legs}
 
 
 def build_script(db: Snapshot, robot: VitoPlanner, cp: CartesianPlan, eta_close: float | None = None,
@@ -187,7 +198,14 @@ def build_script(db: Snapshot, robot: VitoPlanner, cp: CartesianPlan, eta_close:
         t = time.perf_counter()
         if not valid(q, holding):
             raise MotionPlanningError(f"{kind} of the {SIDES[arm]} arm starts in collision")
-        path = rrt_connect(robot, q, q_goal, arm, lambda qq: valid(qq, holding, arm), time_limit, seed + len(segs))
+        # the joint-space line first (checked every 0.01 rad), RRT-Connect only if it collides:
+        # a carried RRT path swung the can 1.2 m out to the side, and the wrist's turn there
+        # flung it off the hand (measured, exp1 left hand, before this)
+        line = densify(np.array([q, q_goal]), 0.01)
+        if all(valid(qq, holding, arm) for qq in line[1:]):
+            path = densify(line, 0.05)
+        else:
+            path = rrt_connect(robot, q, q_goal, arm, lambda qq: valid(qq, holding, arm), time_limit, seed + len(segs))
         Texp = carry(path[-1]) if carry is not None else T_obj
         segs.append(Segment(kind, arm, path, holder=holder, T_obj_expected=Texp, plan_time=time.perf_counter() - t))
         q = path[-1].copy()
@@ -200,25 +218,33 @@ def build_script(db: Snapshot, robot: VitoPlanner, cp: CartesianPlan, eta_close:
         q = path[-1].copy()
 
     def cartesian(arm, q_a, T_b, holding, n=11, max_jump=0.3):
-        """IK waypoints on the straight palm line from q_a's palm to T_b (None if IK fails)."""
-        T_a = robot.kin.frame_pose(q_a, robot.palm_frame(arm))
-        wps, qq = [q_a.copy()], q_a.copy()
-        for u in np.linspace(0.0, 1.0, n)[1:]:
-            T_u = T_b.copy()
-            T_u[:3, 3] = (1 - u) * T_a[:3, 3] + u * T_b[:3, 3]
-            qq, ok = robot.ik(arm, T_u, qq, valid=lambda x: valid(x, holding, arm))
-            # a jump between waypoints means IK changed branch: not a straight palm line
-            if not ok or np.max(np.abs(qq - wps[-1])) > max_jump:
-                return None
-            wps.append(qq.copy())
-        return densify(np.array(wps), 0.02)
+        return robot.straight_line(arm, q_a, T_b, lambda x: valid(x, holding, arm), n, max_jump)
+
+    def stored(ex, ee, key):
+        """A straight palm line of the conversion (``Exchange.lines``), the other arm where it is now."""
+        p = ex.lines.get(ee, {}).get(key)
+        if p is None:
+            return None
+        p = np.array(p, float)
+        o = others(robot.arm_index[ee])
+        p[:, o] = q[o]
+        return p
+
+    def others(idx):
+        return np.array([i for i in range(len(home)) if i not in set(np.asarray(idx).tolist())])
 
     def up(T, dz=LIFT):
         T = T.copy()
         T[2, 3] += dz
         return T
 
-    for ex in cp.exchanges:
+    legs = []
+    for li, ex in enumerate(cp.exchanges):
+        for sg in segs:  # the previous leg's segments
+            if sg.leg is None:
+                sg.leg = li - 1
+        a, b = db.grasps[ex.step.src.g], db.grasps[ex.step.dst.g]
+        legs.append(f"{b.name} takes it from {a.name} in {db.workspaces[ex.step.dst.w].name}")
         giver = ex.step.src.e if robot.movable(ex.step.src.e) else None
         recv = ex.step.dst.e if robot.movable(ex.step.dst.e) else None
         # 1. the holder carries the object to the exchange configuration; onto the table it
@@ -226,13 +252,47 @@ def build_script(db: Snapshot, robot: VitoPlanner, cp: CartesianPlan, eta_close:
         #    the tabletop, and the table's friction pulled it out of the fingers: measured, exp2)
         if giver is not None:
             idx = robot.arm_index[giver]
-            if np.max(np.abs(q[idx] - ex.q[idx])) > 1e-6:
+            down = None
+            carry_line = stored(ex, giver, "carry")
+            if carry_line is not None and carry is not None and np.max(np.abs(carry_line[0] - q)) < 1e-6:
+                # the conversion's straight palm lines (``conversion._carry_ik``), on this IK branch
+                segs.append(Segment("carry", giver, carry_line, holder=holder, T_obj_expected=carry(carry_line[-1])))
+                q = carry_line[-1].copy()
+                dn = stored(ex, giver, "down")
+                if dn is not None:
+                    segs.append(Segment("descend", giver, dn, holder=holder, T_obj_expected=carry(dn[-1])))
+                    q = dn[-1].copy()
+                down = True
+            if down is None and np.max(np.abs(q[idx] - ex.q[idx])) > 1e-6 and recv is None and carry is not None:
+                # a put-down: carried on a straight palm line at the lift height to above the
+                # place, then straight down, on the current IK branch. Moving to the
+                # conversion's configuration instead meant an IK branch change with the can in
+                # hand, and the arm's reconfiguration flung it off (measured, exp1 left hand)
+                T_place = robot.kin.frame_pose(ex.q, robot.palm_frame(giver))
+                T_now = robot.kin.frame_pose(q, robot.palm_frame(giver))
+                T_top = up(T_place, max(LIFT, T_now[2, 3] - T_place[2, 3]))
+                across = cartesian(giver, q, T_top, (giver,), n=61)
+                down = cartesian(giver, across[-1], T_place, (giver,)) if across is not None else None
+                if down is not None:
+                    segs.append(Segment("carry", giver, across, holder=holder, T_obj_expected=carry(across[-1])))
+                    segs.append(Segment("descend", giver, down, holder=holder, T_obj_expected=carry(down[-1])))
+                    q = down[-1].copy()
+            elif down is None and np.max(np.abs(q[idx] - ex.q[idx])) > 1e-6 and carry is not None:
+                # to an aerial handoff: a straight palm line as well (same reason)
+                across = cartesian(giver, q, robot.kin.frame_pose(ex.q, robot.palm_frame(giver)), (giver,), n=31)
+                if across is not None:
+                    segs.append(Segment("carry", giver, across, holder=holder, T_obj_expected=carry(across[-1])))
+                    q = across[-1].copy()
+                    down = True
+            if np.max(np.abs(q[idx] - ex.q[idx])) > 1e-6 and down is None:
                 down = None
                 if recv is None:
                     # planned upwards from the exchange configuration and reversed, so that it
                     # ends exactly there on the same IK branch
                     T_place = robot.kin.frame_pose(ex.q, robot.palm_frame(giver))
-                    path_up = cartesian(giver, ex.q, up(T_place), (giver,))
+                    path_up = stored(ex, giver, "lift")
+                    if path_up is None:
+                        path_up = cartesian(giver, ex.q, up(T_place), (giver,))
                     if path_up is not None:
                         down = (path_up[-1], path_up[::-1].copy())
                 q_goal = q.copy()
@@ -251,10 +311,26 @@ def build_script(db: Snapshot, robot: VitoPlanner, cp: CartesianPlan, eta_close:
             q_goal[idx] = ex.q_approach[recv][idx]
             carry_saved, carry = carry, None  # the object is held still during the approach
             hold = (giver,) if giver is not None else ()
-            move(recv, q_goal, holding=hold)
             q_fin = q.copy()
             q_fin[idx] = ex.q[idx]
-            straight(recv, q_fin, "approach")
+            # the approach is a straight palm line (the grasp's stored trajectory), planned
+            # backwards from the grasp configuration so that it ends there exactly: a
+            # joint-space line between two IK solutions on different branches swept the
+            # fingers through the can (measured, exp1 left hand: can knocked 39 cm away)
+            T_app = palm_pose(db, ex.step.dst.g, T_obj, 0)
+            back = stored(ex, recv, "approach")
+            if back is None:
+                back = cartesian(recv, q_fin, T_app, (recv,) + hold)
+            if back is not None:
+                q_goal[idx] = back[-1][idx]
+            move(recv, q_goal, holding=hold)
+            if back is not None:
+                path = back[::-1].copy()
+                path[:, others(idx)] = q[others(idx)]
+                segs.append(Segment("approach", recv, path, holder=holder, T_obj_expected=T_obj))
+                q = path[-1].copy()
+            else:
+                straight(recv, q_fin, "approach")
             segs.append(Segment("close", recv, eta=eta_close, holder=giver, T_obj_expected=T_obj))
             carry = carry_saved
         # 3. the giving hand lets go (after the receiver closed) and retreats along its approach
@@ -266,8 +342,10 @@ def build_script(db: Snapshot, robot: VitoPlanner, cp: CartesianPlan, eta_close:
             # straight Cartesian retreat to the grasp's approach start (IK waypoints): a
             # joint-space line between the ends bowed the open fingers through the can
             hold_r = (giver,) + ((recv,) if recv is not None else ())  # the open fingers still touch it
-            T_b = palm_pose(db, gid, T_obj, 0)
-            path = cartesian(giver, q, T_b, hold_r)
+            T_b = held_palm_pose(db, gid, T_obj, 0)
+            path = stored(ex, giver, "approach")
+            if path is None or np.max(np.abs(path[0] - q)) > 1e-6:
+                path = cartesian(giver, q, T_b, hold_r)
             ok = path is not None
             if not ok:  # fall back to the joint-space line to an IK solution of the end
                 qq, ok = robot.ik(giver, T_b, q, valid=lambda x: valid(x, hold_r, giver))
@@ -277,16 +355,34 @@ def build_script(db: Snapshot, robot: VitoPlanner, cp: CartesianPlan, eta_close:
                 q = path[-1].copy()
             q_goal = q.copy()
             q_goal[robot.arm_index[giver]] = home[robot.arm_index[giver]]
-            move(giver, q_goal, holding=(recv,) if recv is not None else ())
+            try:
+                move(giver, q_goal, holding=(recv,) if recv is not None else ())
+            except MotionPlanningError:
+                # the empty hand first rises straight up, clear of the object, then goes home
+                # (measured, exp2: RRT-Connect found no way home from beside the lying can in 5 s)
+                rise = cartesian(giver, q, up(robot.kin.frame_pose(q, robot.palm_frame(giver)), 0.15),
+                                 (recv,) if recv is not None else ())
+                if rise is None:
+                    raise
+                segs.append(Segment("retreat", giver, rise, holder=holder, T_obj_expected=T_obj))
+                q = rise[-1].copy()
+                move(giver, q_goal, holding=(recv,) if recv is not None else ())
         holder = recv
-        carry = _carry_fn(robot, recv, q, T_obj) if recv is not None else None
+        # held: where the database's final in-hand pose puts it (Sec. III-B; see conversion.held_palm_pose)
+        carry = (_carry_fn(robot, recv, q, T_obj, pose_mat(db.grasps[ex.step.dst.g].object_in_hand))
+                 if recv is not None else None)
         # 4. picked up from the table: lift straight up before any free motion
         if giver is None and recv is not None:
-            path = cartesian(recv, q, up(robot.kin.frame_pose(q, robot.palm_frame(recv))), (recv,))
+            path = stored(ex, recv, "lift")
+            if path is None or np.max(np.abs(path[0] - q)) > 1e-6:
+                path = cartesian(recv, q, up(robot.kin.frame_pose(q, robot.palm_frame(recv))), (recv,))
             if path is not None:
                 segs.append(Segment("lift", recv, path, holder=holder, T_obj_expected=carry(path[-1])))
                 q = path[-1].copy()
-    return Script(segs, home, cp.T_start, cp.T_goal, time.perf_counter() - t0)
+    for sg in segs:
+        if sg.leg is None:
+            sg.leg = len(legs) - 1
+    return Script(segs, home, cp.T_start, cp.T_goal, time.perf_counter() - t0, legs)
 
 
 # ------------------------------------------------------------------------------------------
@@ -308,6 +404,12 @@ class ExecParams:
     joint_accel: float = 0.4  # rad/s^2, arm joint acceleration (trapezoidal profile, ``time_scale``)
     close_time: float = 1.5  # s of synergy ramp for a closure
     open_time: float = 1.5  # s of synergy ramp down for an opening
+    open_wait_max: float = 2.0  # s an opening may wait for the fingers to be open (``open_tol``)
+    open_tol: float = 0.15  # rad, every finger joint below this: the hand is open
+    place_search: float = 0.02  # m a put-down may go on below the planned pose until the object touches the table
+    place_step: float = 0.002  # m per step of that search
+    regrasp_tol: float = 0.003  # m: an approach is shifted onto the observed object beyond this offset
+    regrasp_max: float = 0.05  # m: ... and up to this one (beyond: the monitor's business)
     settle_time: float = 0.3  # s after each segment
     arm_stiffness: float = 3000.0  # N m / rad (position-controlled LWR)
     arm_damping: float = 150.0
@@ -332,19 +434,25 @@ class ExecResult:
     object_track: list = field(default_factory=list)  # (t, x, y, z) per recorded frame
     html: str = ""
     segment_log: list = field(default_factory=list)  # per segment: object position, deviation, touching links
+    legs: list = field(default_factory=list)  # per exchange: object deviation at its end and its worst
 
     def to_dict(self):
         return {"T_final": self.T_final.tolist(), "position_error_m": self.position_error,
                 "angle_error_deg": float(np.rad2deg(self.angle_error)), "success": self.success,
                 "segments_done": self.segments_done, "segments_total": self.segments_total,
                 "sim_time_s": self.sim_time, "wall_time_s": self.wall_time, "monitor_events": self.monitor_events,
-                "segment_log": self.segment_log}
+                "segment_log": self.segment_log, "legs": self.legs}
 
 
-def pose_error(T: np.ndarray, T_goal: np.ndarray, axis=(0.0, 0.0, 1.0)) -> tuple[float, float]:
-    """(position error m, angle between the symmetry axes rad) of two object poses."""
+def pose_error(T: np.ndarray, T_goal: np.ndarray, axis=(0.0, 0.0, 1.0), end_over_end: bool = True) -> tuple[float, float]:
+    """(position error m, angle between the symmetry axes rad) of two object poses.
+
+    ``end_over_end``: the cylinder is also symmetric under a half turn about a diameter
+    (``experiment_db.FLIP``), so an axis and its opposite are the same physical pose."""
     a = np.asarray(axis, float)
     c = np.clip((T[:3, :3] @ a) @ (T_goal[:3, :3] @ a), -1.0, 1.0)
+    if end_over_end:
+        c = abs(c)
     return float(np.linalg.norm(T[:3, 3] - T_goal[:3, 3])), float(np.arccos(c))
 
 
@@ -471,21 +579,83 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
     if debug:
         print("after settle", obj.get_pose().p, "start", script.T_start[:3, 3])
     events = []
+    lowered_by: dict[int, float] = {}  # put-downs continued below the plan (segment -> m)
+    shifted: dict[int, float] = {}  # approaches moved onto the observed object (segment -> m)
+    last_cmd: dict = {}  # arm -> last commanded joint targets
     seg_log = []
     done = 0
     for k, seg in enumerate(script.segments):
         if seg.path is not None:
             idx = robot.arm_index[seg.arm]
-            for qt, vel in time_scale(seg.path, params.joint_speed, params.joint_accel, params.dt):
-                for i in idx:  # position target + feed-forward velocity: no lag from the damping
-                    joints[i].set_drive_target(float(qt[i]))
-                    joints[i].set_drive_velocity_target(float(vel[i]))
-                step()
-                if debug and nstep % 50 == 0:
-                    qn = np.asarray(art.get_qpos(), float)
-                    print(nstep, "obj", np.round(obj.get_pose().p, 3), "arm err", np.round(np.max(np.abs(qn[idx] - qt[idx])), 3),
-                          "hand q max", np.round(np.max(np.abs(qn[hands[seg.arm].index])), 2),
-                          "touching", sorted({c.a for c in contacts_between(scene, None, "cylinder")}))
+
+            def run_path(path):
+                # start from the configuration last commanded to this arm (a path corrected
+                # against the observed object ends off the plan): no step in the targets
+                if idx.tobytes() in last_cmd and np.max(np.abs(last_cmd[idx.tobytes()] - path[0][idx])) > 1e-6:
+                    p0 = path[0].copy()
+                    p0[idx] = last_cmd[idx.tobytes()]
+                    path = np.vstack([densify(np.array([p0, path[0]]), 0.02)[:-1], path])
+                last_cmd[idx.tobytes()] = np.asarray(path[-1], float)[idx].copy()
+                for qt, vel in time_scale(path, params.joint_speed, params.joint_accel, params.dt):
+                    for i in idx:  # position target + feed-forward velocity: no lag from the damping
+                        joints[i].set_drive_target(float(qt[i]))
+                        joints[i].set_drive_velocity_target(float(vel[i]))
+                    step()
+                    if debug and nstep % 50 == 0:
+                        qn = np.asarray(art.get_qpos(), float)
+                        print(nstep, "obj", np.round(obj.get_pose().p, 3), "arm err", np.round(np.max(np.abs(qn[idx] - qt[idx])), 3),
+                              "hand q max", np.round(np.max(np.abs(qn[hands[seg.arm].index])), 2),
+                              "touching", sorted({c.a for c in contacts_between(scene, None, "cylinder")}))
+
+            if seg.kind == "approach" and seg.T_obj_expected is not None and params.regrasp_tol > 0:
+                # grasp the object where it is: after a release or in the other hand it lies a
+                # few cm from the planned pose, and closing on the planned pose pushed it away
+                # (measured, exp2 left hand: 2.5 cm off after the release, pushed 7 cm). The
+                # approach line is shifted by the observed offset (straight palm lines, IK).
+                d = np.asarray(obj.get_pose().p, float) - seg.T_obj_expected[:3, 3]
+                path = seg.path
+                if params.regrasp_tol < np.linalg.norm(d) < params.regrasp_max:
+                    T_a = robot.kin.frame_pose(seg.path[0], robot.palm_frame(seg.arm))
+                    T_b = robot.kin.frame_pose(seg.path[-1], robot.palm_frame(seg.arm))
+                    T_a[:3, 3] += d
+                    T_b[:3, 3] += d
+                    shift = robot.straight_line(seg.arm, seg.path[0], T_a, None, n=3)
+                    app = robot.straight_line(seg.arm, shift[-1], T_b, None) if shift is not None else None
+                    if app is not None:
+                        path = np.vstack([shift, app])
+                        shifted[k] = float(np.linalg.norm(d))
+                run_path(path)
+            elif seg.kind == "lift" and idx.tobytes() in last_cmd and \
+                    np.max(np.abs(last_cmd[idx.tobytes()] - seg.path[0][idx])) > 1e-6:
+                # after a shifted approach: lift straight up from where the hand grasped (going
+                # back to the planned grasp pose first dragged the can along the table and out)
+                q_a = seg.path[0].copy()
+                q_a[idx] = last_cmd[idx.tobytes()]
+                T_a = robot.kin.frame_pose(q_a, robot.palm_frame(seg.arm))
+                T_b = T_a.copy()
+                T_b[:3, 3] += (robot.kin.frame_pose(seg.path[-1], robot.palm_frame(seg.arm))[:3, 3]
+                               - robot.kin.frame_pose(seg.path[0], robot.palm_frame(seg.arm))[:3, 3])
+                up_path = robot.straight_line(seg.arm, q_a, T_b, None)
+                run_path(up_path if up_path is not None else seg.path)
+            else:
+                run_path(seg.path)
+            if seg.kind == "descend" and params.place_search > 0:
+                # put down against the observed object: the can sits in the hand up to ~1.5 cm
+                # off the database's in-hand pose, so the planned descent may end with it still
+                # in the air, wedged in the fingers, which then cannot open and drag it along on
+                # the retreat (measured, exp1 left hand: 5 mm up, moved 11 cm by the retreat).
+                # Go on down in small straight steps until it touches the table.
+                q_cmd, lowered = seg.path[-1].copy(), 0.0
+                while lowered < params.place_search - 1e-9 and not contacts_between(scene, "cylinder", "table"):
+                    T_p = robot.kin.frame_pose(q_cmd, robot.palm_frame(seg.arm))
+                    T_p[2, 3] -= params.place_step
+                    ext = robot.straight_line(seg.arm, q_cmd, T_p, None, n=2)
+                    if ext is None:
+                        break
+                    run_path(ext)
+                    step(int(0.05 / params.dt))
+                    q_cmd, lowered = ext[-1].copy(), lowered + params.place_step
+                lowered_by[k] = lowered
         else:
             drive = hands[seg.arm]
             eta0 = float(drive.eta or 0.0)
@@ -496,6 +666,15 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
                 if debug and nstep % 25 == 0:
                     print(nstep, "hand", np.round(obj.get_pose().p, 3), np.round(obj.find_component_by_type(sapien.physx.PhysxRigidDynamicComponent).get_angular_velocity(), 2),
                           sorted({c.a for c in contacts_between(scene, None, "cylinder")}))
+            if seg.kind == "open":
+                # the hand opens by its springs only; a finger still curled when the arm
+                # retreats springs open on the way and flicks the can (measured, exp2: a joint
+                # at 1.53 rad at the retreat's start, the can pushed 5.7 cm). Wait until open.
+                qi = hands[seg.arm].index
+                for _ in range(int(params.open_wait_max / params.dt)):
+                    if np.max(np.abs(np.asarray(art.get_qpos(), float)[qi])) < params.open_tol:
+                        break
+                    step()
         if seg.path is not None:
             for i in robot.arm_index[seg.arm]:
                 joints[i].set_drive_velocity_target(0.0)
@@ -506,6 +685,7 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
         T_now = _from_sapien_pose(obj.get_pose())
         touch = sorted({c.a for c in contacts_between(scene, lambda n: n.endswith("_link") and "hand" in n, "cylinder")})
         seg_log.append({"segment": k, "kind": seg.kind, "arm": SIDES[seg.arm], "t": nstep * params.dt,
+                        "lowered_m": lowered_by.get(k, 0.0), "approach_shifted_m": shifted.get(k, 0.0),
                         "object_xyz": T_now[:3, 3].tolist(),
                         "deviation_m": (float(np.linalg.norm(T_now[:3, 3] - seg.T_obj_expected[:3, 3]))
                                         if seg.T_obj_expected is not None else None),
@@ -519,10 +699,16 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
                 break
     T_final = _from_sapien_pose(obj.get_pose())
     pe, ae = pose_error(T_final, script.T_goal)
+    legs = []
+    for li, name in enumerate(script.legs):
+        logs = [l for l, sg in zip(seg_log, script.segments) if sg.leg == li and l["deviation_m"] is not None]
+        if logs:
+            legs.append({"leg": li, "step": name, "segments": len(logs), "end_deviation_m": logs[-1]["deviation_m"],
+                         "max_deviation_m": max(l["deviation_m"] for l in logs), "object_xyz": logs[-1]["object_xyz"]})
     html = ""
     if record and frames:
         viz.animate(frames, fps=1.0 / (params.dt * params.record_every))
         html = viz.to_html("A.6 handoff execution")
     return ExecResult(T_final, pe, ae, bool(pe <= 0.02 and ae <= np.deg2rad(10.0) and not events), done,
                       len(script.segments), nstep * params.dt, time.perf_counter() - t_wall, events, track, html,
-                      seg_log)
+                      seg_log, legs)

@@ -31,6 +31,7 @@ TABLE_CENTRE = (-0.875, 0.0)  # m (ours, see module docstring)
 TABLE_THICKNESS = 0.07  # m: a block reaching down to the anchor's support
 # workspaces on our table (x from -1.05 to -0.70 m, where both arms are dexterous; y strips as in MODEL-FACTS, narrowed to the table)
 WS_X = (-1.05, -0.70)
+IK_LIMIT_MARGIN = 0.15  # rad, preferred distance of an IK solution from every joint limit
 WORKSPACES = {1: ("Left", (-0.50, -0.15)), 2: ("Shared", (-0.15, 0.15)), 3: ("Right", (0.15, 0.50))}
 
 
@@ -44,6 +45,7 @@ class VitoPlanner:
     n_ik_starts: int = 6
     object_radius: float = builders.CYLINDER_RADIUS
     object_height: float = builders.CYLINDER_HEIGHT
+    limit_margin: float = IK_LIMIT_MARGIN  # rad, see ``ik`` and ``conversion.exchange_pose``
     stats: dict = field(default_factory=lambda: {"ik_calls": 0, "ik_success": 0, "collision_checks": 0})
     _masks: dict = field(default_factory=dict, repr=False)
     _active: tuple | None = field(default=None, repr=False)
@@ -139,11 +141,19 @@ class VitoPlanner:
             out[ee] = (Q, P)
         return out
 
-    def ik(self, ee: int, T_palm: np.ndarray, q_seed: np.ndarray, valid=None) -> tuple[np.ndarray, bool]:
+    def ik(self, ee: int, T_palm: np.ndarray, q_seed: np.ndarray, valid=None,
+           limit_margin: float | None = None) -> tuple[np.ndarray, bool]:
         """Joint configuration putting hand ``ee``'s palm at ``T_palm`` (only that arm moves).
 
         ``valid(q) -> bool`` (e.g. a collision check) rejects a solution and tries the next seed:
-        the arm is redundant, another seed often gives an elbow clear of the table."""
+        the arm is redundant, another seed often gives an elbow clear of the table.
+        ``limit_margin`` (rad, default :data:`IK_LIMIT_MARGIN`): a solution closer than this to
+        a joint limit is kept only if no seed gives one farther away. A grasp configuration on a
+        limit leaves no room for the straight lift after it (measured, exp1: the left arm put the
+        can down with joint 6 at -2.09 of -2.094 rad; lifting from there, IK had to change
+        branch after 5 cm, a 2 rad jump, and the put-down became a free RRT slide)."""
+        margin_req = self.limit_margin if limit_margin is None else limit_margin
+        best = None
         from pacman_lab.robots.kinematics import solve_ik
 
         self.stats["ik_calls"] += 1
@@ -169,9 +179,43 @@ class VitoPlanner:
             q = np.asarray(qs, float).copy()
             q[idx] = r.q[ia]
             if valid is None or valid(q):
-                self.stats["ik_success"] += 1
-                return q, True
+                margin = float(np.min(np.minimum(q[idx] - self.kin.lower[idx], self.kin.upper[idx] - q[idx])))
+                if margin >= margin_req:
+                    self.stats["ik_success"] += 1
+                    return q, True
+                if best is None or margin > best[1]:
+                    best = (q, margin)
+        if best is not None:
+            self.stats["ik_success"] += 1
+            return best[0], True
         return np.asarray(q_seed, float), False
+
+    def straight_line(self, arm: int, q_a: np.ndarray, T_b: np.ndarray, valid=None, n: int = 11,
+                      max_jump: float = 0.3, why: list | None = None) -> np.ndarray | None:
+        """Joint path moving hand ``arm``'s palm on a straight line from its pose at ``q_a`` to
+        ``T_b`` (orientation interpolated by slerp); None if IK fails.
+
+        ``n`` IK waypoints, each seeded by the previous one and kept on its branch (no
+        joint-limit preference); a jump above ``max_jump`` rad means a branch change, not a
+        straight line. ``valid(q)`` rejects a waypoint; ``why`` receives the reason of a failure."""
+        from .execution import densify
+
+        from scipy.spatial.transform import Rotation, Slerp
+
+        T_a = self.kin.frame_pose(q_a, self.palm_frame(arm))
+        slerp = Slerp([0.0, 1.0], Rotation.from_matrix(np.stack([T_a[:3, :3], T_b[:3, :3]])))
+        wps, qq = [np.asarray(q_a, float).copy()], np.asarray(q_a, float).copy()
+        for u in np.linspace(0.0, 1.0, n)[1:]:
+            T_u = T_b.copy()
+            T_u[:3, :3] = slerp(u).as_matrix()
+            T_u[:3, 3] = (1 - u) * T_a[:3, 3] + u * T_b[:3, 3]
+            qq, ok = self.ik(arm, T_u, qq, valid=valid, limit_margin=0.0)
+            if not ok or np.max(np.abs(qq - wps[-1])) > max_jump:
+                if why is not None:
+                    why.append(("ik failed" if not ok else f"jump {np.max(np.abs(qq - wps[-1])):.2f} rad", float(u)))
+                return None
+            wps.append(qq.copy())
+        return densify(np.array(wps), 0.02)
 
     # -------------------------------------------------------------------------------- collisions
     @cached_property
@@ -185,7 +229,13 @@ class VitoPlanner:
         tbl = pin.GeometryObject("table", 0, 0, pin.SE3(np.eye(3), np.array([TABLE_CENTRE[0], TABLE_CENTRE[1], self.table_z - TABLE_THICKNESS / 2])),
                                  coal.Box(2 * hx, 2 * hy, TABLE_THICKNESS))
         obj = pin.GeometryObject("object", 0, 0, pin.SE3.Identity(), coal.Cylinder(self.object_radius, self.object_height))
+        # the floor the robot stands on (SAPIEN's ground plane at z = 0, under the table top by
+        # TABLE_THICKNESS): without it RRT-Connect swung the left forearm down beside the table,
+        # below the floor, and in SAPIEN the arm stuck on the ground (measured, exp1: joint
+        # errors up to 1 rad, the left hand closed 0.77 m from the can)
+        gnd = pin.GeometryObject("table_floor", 0, 0, pin.SE3(np.eye(3), np.array([0.0, 0.0, -0.5])), coal.Box(6.0, 6.0, 1.0))
         self._table_gid = gm.addGeometryObject(tbl)
+        self._floor_gid = gm.addGeometryObject(gnd)
         self._object_gid = gm.addGeometryObject(obj)
         names = [g.name for g in gm.geometryObjects]
 
@@ -193,7 +243,9 @@ class VitoPlanner:
             for key in ("left_arm", "right_arm", "left_hand", "right_hand"):
                 if n.startswith(key):
                     return key
-            return n.split("_")[0] if n not in ("table", "object") else n
+            if n.startswith("table"):
+                return "table"  # the table block and the floor
+            return n.split("_")[0] if n != "object" else n
 
         joint_of = [self.kin.model.names[g.parentJoint] for g in gm.geometryObjects]
         parent_of = {self.kin.model.names[j]: self.kin.model.names[self.kin.model.parents[j]]
