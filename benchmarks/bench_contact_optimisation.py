@@ -1,9 +1,11 @@
 """Benchmark of chapter 07 (A.7): solve time per task, SX vs MX graphs, linear solvers, growth with N.
 
-Usage:  OMP_NUM_THREADS=1 python benchmarks/bench_contact_optimisation.py [--paper] [--tasks a,b] [--quick]
+Usage:  OMP_NUM_THREADS=1 python benchmarks/bench_contact_optimisation.py [--paper] [--tasks a,b] [--quick] [--only-tasks]
 
-* per task: build time, IPOPT iterations, status and solve time at the chosen N (``--paper``: the
-  paper's N = 180/160/200, target <= 60 s each; default: the fast-mode N);
+* per task, solved as the chapter solves it: IPOPT iterations, status and solve time and the
+  problem size n beside the paper's (``--paper``: the paper's N = 180/160/200 warm-started from the
+  fast-mode N, target <= 60 s each; default: the fast-mode N); kept per mode and per task, so
+  that ``--only-tasks --tasks X`` measures one task at a time;
 * SX stage functions inside MX (Sec. V-D) vs MX stage functions vs the whole graph expanded to SX,
   on one task: build time and the time IPOPT spent in function/derivative evaluations;
 * linear solvers: each one IPOPT can load here (MUMPS, SPRAL; MA27/MA57 of HSL are tried and the
@@ -14,6 +16,7 @@ Results are written to benchmarks/results/contact_optimisation.json (all ratios 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import os
 import platform
@@ -26,6 +29,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 from pacman_lab.contact_optimisation import chapter as ch  # noqa: E402
 from pacman_lab.contact_optimisation import tasks as tk  # noqa: E402
 from pacman_lab.contact_optimisation.transcription import TrajectoryOptimiser  # noqa: E402
+from pacman_lab.core.paper_values import A7  # noqa: E402
 from pacman_lab.core.paths import REPO_ROOT  # noqa: E402
 
 
@@ -42,23 +46,54 @@ def _solve(task: str, N: int, **kw) -> dict:
             "last_stage_eval_s": evals, "stages": [(s["status"], s["iterations"], round(s["time"], 2)) for s in sol.stats]}
 
 
+def _solve_chapter(task: str, params) -> dict:
+    """One task exactly as the chapter solves it (paper mode: coarse-to-fine warm start)."""
+    N = params.n_of(task)
+    t0 = time.perf_counter()
+    model, prob, opt, sol = ch.solve_task(task, N, params)
+    wall = time.perf_counter() - t0
+    key = tk.TASKS[task].paper_key
+    return {"task": task, "N": N, "n": sol.size["n"], "n_paper": A7[key]["n"].value if key else None,
+            "status": sol.status, "success": sol.success, "iterations": sol.iterations,
+            "solve_s": sol.solve_time, "wall_s_incl_build": wall,
+            "solve_s_at_N": float(sum(s["time"] for s in sol.stats if s.get("N") == N)),
+            "iterations_at_N": int(sum(s["iterations"] for s in sol.stats if s.get("N") == N)),
+            "stages": [(s.get("N"), s["status"], s["iterations"], round(s["time"], 2)) for s in sol.stats]}
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--paper", action="store_true", help="the paper's N per task")
     ap.add_argument("--tasks", default=",".join(ch.ALL_TASKS))
     ap.add_argument("--quick", action="store_true", help="skip the per-task solves (graph/solver/growth only)")
+    ap.add_argument("--only-tasks", action="store_true",
+                    help="only the per-task solves; merged into the existing results file (one task at a time)")
+    ap.add_argument("--max-wall", type=float, default=None, help="s per IPOPT call (the capped status is recorded)")
     args = ap.parse_args(argv)
     params = ch.Params.paper() if args.paper else ch.Params.fast()
-    out = {"machine": f"{platform.node()} {os.cpu_count()} cores", "python": platform.python_version(),
-           "mode": "paper" if args.paper else "fast", "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+    if args.max_wall:
+        params = dataclasses.replace(params, max_wall_time=args.max_wall)
+    mode = "paper" if args.paper else "fast"
+    path = REPO_ROOT / "benchmarks" / "results" / "contact_optimisation.json"
+    out = json.loads(path.read_text()) if path.exists() else {}
+    out.update({"machine": f"{platform.node()} {os.cpu_count()} cores", "python": platform.python_version(),
+                "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())})
+    out.pop("mode", None)
 
     if not args.quick:
-        rows = []
+        rows = out.setdefault(f"per_task_{mode}", {})
         for task in args.tasks.split(","):
-            r = _solve(task, params.n_of(task), max_iter=params.max_iter)
-            rows.append(r)
-            print(task, r["status"], r["iterations"], f"{r['solve_s']:.1f}s", flush=True)
-        out["per_task"] = rows
+            r = _solve_chapter(task, params)
+            r["date"] = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
+            r["load_average_1min"] = os.getloadavg()[0]  # the machine is shared: times depend on it
+            rows[task] = r
+            print(task, r["N"], r["n"], r["status"], r["iterations"], f"{r['solve_s']:.1f}s", flush=True)
+            path.write_text(json.dumps(out, indent=1))
+        out.pop("per_task", None)
+    if args.only_tasks:
+        path.write_text(json.dumps(out, indent=1))
+        print(path)
+        return 0
 
     task, N = "disk_three_ts", 12
     graphs = []
@@ -89,7 +124,6 @@ def main(argv=None):
         print("growth N", N, r["status"], f"{r['solve_s']:.1f}s", flush=True)
     out["growth"] = growth
 
-    path = REPO_ROOT / "benchmarks" / "results" / "contact_optimisation.json"
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(out, indent=1))
     print(path)

@@ -103,3 +103,61 @@ def test_short_horizon_time_stepping_converges():
     assert res["dynamics_eq8_max"] < 1e-6
     assert res["complementarity_natural_max"] < 0.05
     assert res["gap_min"] >= -1e-9  # no interpenetration at the optimum (9a)
+
+
+def test_coarse_to_fine_guess_interpolates_the_coarse_solution():
+    """interpolate_guess: at the shared instants the fine guess equals the coarse columns; impulses scale with h."""
+    from pacman_lab.contact_optimisation.transcription import interpolate_guess
+
+    _, pc = tasks.build("disk_env", 5)
+    _, pf = tasks.build("disk_env", 10)
+    Wc = pc.guess.copy()
+    G = interpolate_guess(pc, Wc, pf)
+    sx = pc.layout.slice("x")
+    assert G.shape == pf.guess.shape
+    assert np.allclose(G[sx][:, 1::2], np.clip(Wc[sx], pf.lbw[sx][:, 1::2], pf.ubw[sx][:, 1::2]))
+    assert np.all(G >= pf.lbw) and np.all(G <= pf.ubw)
+    _, tc = tasks.build("capsule_gripper", 4)
+    _, tf = tasks.build("capsule_gripper", 8)
+    Wt = tc.guess.copy()
+    Wt[tc.layout.slice("lam_n")] = 0.02
+    Gt = interpolate_guess(tc, Wt, tf)
+    assert np.allclose(Gt[tf.layout.slice("lam_n")][:, 2:], 0.01)  # lambda ~ f h: half the step, half the impulse
+    with pytest.raises(ValueError, match="same stage layout"):
+        interpolate_guess(pc, Wc, tf)
+
+
+def test_disk_env_guess_rolls_on_e1_and_keeps_fingers_in_their_workspace():
+    """Task (i) guess: the disk rolls without slip on e1 (theta = -s/R), fingers inside their x limits."""
+    model, prob = tasks.build("disk_env", 40)
+    G = tasks.GEOMETRY["disk_env"]
+    X = prob.guess[prob.layout.slice("x")]
+    s = X[0] / np.cos(np.radians(G["slope_deg"]))
+    assert np.allclose(X[2], -s / G["disk"]["radius"], atol=1e-9)
+    for j, name in enumerate(("H0", "H1")):
+        lo, hi = G["workspace_x"][name]
+        assert np.all(X[6 + 2 * j] >= lo - 1e-12) and np.all(X[6 + 2 * j] <= hi + 1e-12)
+    assert prob.homotopy[0][5] < 1.0  # the wide-open funnel stage is skipped for this guess
+
+
+def test_handover_and_lift_measurement_on_synthetic_forces():
+    """The handover is measured from the force series: H0 in contact first, H1 last; lift = no edge force."""
+    from pacman_lab.contact_optimisation import chapter as ch
+
+    model, prob = tasks.build("disk_env", 10)
+    tm = (np.arange(10) + 0.5) * 0.8
+    fN = np.zeros((4, 10))
+    fN[0, 1:4], fN[1, 4:10], fN[3, :] = 1.0, 1.0, 2.0
+    X = np.zeros((model.nx, 11))
+    X[1] = 0.05
+    tr = {"names": model.contact_names(), "fN": fN, "tm": tm, "slip": np.zeros((4, 10)), "Xbar": X[:, 1:], "X": X}
+    e = ch._penalty_claims("disk_env", tr, model, prob)
+    assert e["handover"] and e["handover_time"] == pytest.approx(tm[3])
+    assert e["first_contact"] == {"H0": pytest.approx(tm[1]), "H1": pytest.approx(tm[4])}
+    assert e["both_fingers_in_contact_s"] == 0.0 and e["lifted_fraction"] == 0.0
+    fN[3, 5:] = 0.0
+    X[1, 6:] = 0.1
+    e = ch._penalty_claims("disk_env", tr, model, prob)
+    assert e["lifted_fraction"] == pytest.approx(0.5)
+    fN[0, 9], fN[1, 9] = 1.0, 0.0  # H0 has the object at the end: not a handover any more
+    assert not ch._penalty_claims("disk_env", tr, model, prob)["handover"]

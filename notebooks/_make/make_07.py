@@ -24,9 +24,9 @@ IPOPT through CasADi.
   task (ii) capsule + gripper in a hexagon, task (iii) in-hand rotation with three fingers (and its
   time-stepping variant), each re-simulated forward and measured.
 
-Run time: fast mode (N = 20-40 per task, same T) a few minutes on 2 cores (more than the
-2-minute target on a loaded machine); paper mode (N = 180, 160, 200) several minutes per task
-(see `benchmarks/bench_contact_optimisation.py`).
+Run time: fast mode (N = 20-40 per task, same T) about 2-3 minutes of CPU on 2 cores (longer in
+wall time on a loaded machine); paper mode (N = 180, 160, 200, each warm-started from the fast-mode
+solution) several minutes per task (see `benchmarks/bench_contact_optimisation.py` and its results).
 """),
     code("""
 from IPython.display import HTML, Markdown, display
@@ -43,8 +43,10 @@ from pacman_lab.viz import notebook_figures
 
 The figures' images are not in the text. Edge positions, sizes, masses, workspace limits and
 cost weights are our choices, stated in `tasks.GEOMETRY`; the homotopy stages of the penalty
-model (the funnel opened, then closed to c3 = 5 mm/s) and of the time-stepping complementarity
-penalty are listed beside them.
+model (the funnel opened, then closed to c3 = 1 mm/s, with a growing exact penalty on its slack)
+and of the time-stepping complementarity penalty are listed beside them. Task (i) starts from a
+kinematically consistent guess (the disk rolling on e1 along the suggested x, a finger carried
+over the disk without slip while it stays in its workspace) and skips the wide-open first stage.
 """),
     code("""
 contact_tasks.GEOMETRY
@@ -56,8 +58,10 @@ contact_tasks.PENALTY_HOMOTOPY, contact_tasks.FUNNEL_PENALTY, contact_tasks.TS_H
 ## Solve all tasks
 
 Each task is built as a multi-stage NLP (13), solved by IPOPT (MUMPS) over its homotopy stages,
-warm-started stage to stage; then the controls are replayed by an independent forward
-integration of the same contact model, and the use of the environment is measured.
+warm-started stage to stage (paper mode: first at the fast-mode N, then interpolated to the
+paper's N); then the controls are replayed by an independent forward integration of the same
+contact model, started on the optimised branch of each implicit step, and the use of the
+environment (finger and edge forces over time, the handover, the lift, the gait) is measured.
 """),
     code("""
 results = run(params, out=None, progress=True)

@@ -15,11 +15,15 @@ from ..core.seeds import DEFAULT_SEED
 from ..core.tables import markdown_table
 from . import resim as rs
 from . import tasks as tk
-from .transcription import OK_STATUSES, TrajectoryOptimiser
+from .transcription import OK_STATUSES, TrajectoryOptimiser, interpolate_guess
 
 ALL_TASKS = ("disk_env", "disk_env_lift", "capsule_gripper", "disk_three", "disk_three_ts")
 F_ON = 0.1  # N, a penalty contact counts as active above this normal force
 LAMBDA_ON_FRACTION = 0.1  # time stepping: active when lambda_N > 0.1 lambda_ref
+
+
+FINE_STAGE_IPOPT = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6,
+                    "ipopt.slack_bound_push": 1e-6, "ipopt.slack_bound_frac": 1e-6}
 
 
 @dataclass(frozen=True)
@@ -33,19 +37,26 @@ class Params:
     max_iter: int = 3000  # IPOPT iterations per homotopy stage
     tol: float = 1e-6  # IPOPT tolerance
     linear_solver: str = "mumps"  # no HSL here (MA57 of Sec. V-C unavailable)
-    graph: str = "sx"  # SX stage functions mapped inside an MX graph (Sec. V-D)
+    # "sx": SX stage functions mapped inside an MX graph (Sec. V-D); "expand": that graph expanded to
+    # one SX graph -- the same functions, 2x faster derivatives here (benchmark), so the default
+    graph: str = "expand"
     resimulate: bool = True
     animation_frames: int = 40
+    # coarse-to-fine warm start: solve the whole homotopy at this N first, interpolate the solution
+    # to the task's N and solve only the last homotopy stage there (empty: solve directly)
+    coarse_N: tuple[tuple[str, int], ...] = ()
+    max_wall_time: float | None = None  # s per IPOPT call (None: unlimited); a capped solve reports its status
 
     @classmethod
     def paper(cls) -> "Params":
-        """The paper's N (and so h = T/N): 180, 160, 200 (Sec. VI-A.1, VI-A.2, VI-B)."""
-        return cls()
+        """The paper's N (and so h = T/N): 180, 160, 200 (Sec. VI-A.1, VI-A.2, VI-B), each
+        warm-started from the fast-mode N by interpolation."""
+        return cls(coarse_N=cls.fast().N)
 
     @classmethod
     def fast(cls) -> "Params":
         """Same tasks, horizons T and code; fewer intervals N (larger h)."""
-        return cls(N=(("disk_env", 20), ("disk_env_lift", 20), ("capsule_gripper", 20), ("disk_three", 40),
+        return cls(N=(("disk_env", 40), ("disk_env_lift", 40), ("capsule_gripper", 20), ("disk_three", 40),
                       ("disk_three_ts", 20)), max_iter=1500, animation_frames=16)
 
     def n_of(self, task: str) -> int:
@@ -89,16 +100,37 @@ class TaskResult:
 
 
 def solve_task(task: str, N: int, params: Params, require_success: bool = False):
-    """Build and solve one task; returns (model, problem, optimiser, solution)."""
+    """Build and solve one task; returns (model, problem, optimiser, solution).
+
+    With ``params.coarse_N`` set for the task (and smaller than N), the full homotopy is solved at
+    the coarse N, its solution interpolated to N (``interpolate_guess``) and only the last homotopy
+    stage solved at N; the coarse stages are kept in ``solution.stats`` (marked ``"N"``).
+    """
+    Nc = dict(params.coarse_N).get(task, 0)
+    kw = dict(graph=params.graph, linear_solver=params.linear_solver, max_iter=params.max_iter, tol=params.tol)
+    cap = {} if params.max_wall_time is None else {"ipopt.max_wall_time": float(params.max_wall_time)}
     model, prob = tk.build(task, N)
-    opt = TrajectoryOptimiser(prob, graph=params.graph, linear_solver=params.linear_solver,
-                              max_iter=params.max_iter, tol=params.tol)
+    if 0 < Nc < N:
+        _, cprob = tk.build(task, Nc)
+        csol = TrajectoryOptimiser(cprob, **kw, extra_opts=cap).solve(require_success=require_success)
+        if csol.success:
+            # the interpolated guess is close to the optimum: start IPOPT with a small barrier
+            # parameter and a tight bound push so that it is not pushed away from it
+            opt = TrajectoryOptimiser(prob, **kw, extra_opts={**FINE_STAGE_IPOPT, **cap})
+            sol = opt.solve(require_success=require_success, homotopy=prob.homotopy[-1:],
+                            guess=interpolate_guess(cprob, csol.W, prob))
+            sol.stats = [dict(s, N=Nc) for s in csol.stats] + [dict(s, N=N, stage=len(prob.homotopy) - 1) for s in sol.stats]
+            sol.success = sol.success and csol.success
+            return model, prob, opt, sol
+    opt = TrajectoryOptimiser(prob, **kw, extra_opts=cap)
     sol = opt.solve(require_success=require_success)
+    for s in sol.stats:
+        s["N"] = N
     return model, prob, opt, sol
 
 
 def _analyse(task: str, model, prob, sol, params: Params) -> tuple[dict, dict, dict, dict]:
-    p = np.asarray(prob.homotopy[len(sol.stats) - 1])
+    p = np.asarray(prob.homotopy[sol.stats[-1]["stage"]])
     spec = tk.TASKS[task]
     if spec.model == "penalty":
         tr = rs.penalty_trajectories(model, prob, sol.W, p)
@@ -140,6 +172,12 @@ def _penalty_claims(task, tr, model, prob) -> dict:
         out["last_contact"] = {"H0": float(t0.max()) if np.isfinite(t0).all() else None,
                                "H1": float(t1.max()) if np.isfinite(t1).all() else None}
         out["handover"] = bool(np.isfinite(t0.min()) and np.isfinite(t1.min()) and t0.min() < t1.min() and t1.max() > t0.max())
+        h = tm[1] - tm[0]
+        out["both_fingers_in_contact_s"] = float(np.sum(act[i0] & act[i1]) * h)  # overlap at the handover
+        out["finger_contact_s"] = {"H0": float(act[i0].sum() * h), "H1": float(act[i1].sum() * h)}
+        out["finger_max_force"] = {"H0": float(fn[i0].max()), "H1": float(fn[i1].max())}
+        # the handover instant: H0's last contact before H1 carries the object alone to the end
+        out["handover_time"] = float(t0.max()) if out["handover"] else None
         # rolling on e1: while e1 carries the object (and e0 does not), no slip and theta follows -s/R
         roll = act[ie1] & ~act[ie0]
         out["e1_only_fraction"] = float(roll.mean())
@@ -197,7 +235,7 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> "Resu
                             "disk_env" if task.startswith("disk_env") else task)
         size = dict(sol.size, blocks=[list(b) for b in prob.layout.blocks])
         if tk.TASKS[task].model == "penalty":
-            size["u_blocks"] = {"a": 2 * model.n_fingers, "f_N": model.n_contacts, "sigma": model.n_contacts,
+            size["u_blocks"] = {"a": 2 * model.n_fingers, "ln f_N": model.n_contacts, "sigma": model.n_contacts,
                                 "funnel_slack": model.n_contacts}
         results.append(TaskResult(task, tk.TASKS[task], N, prob.h, size, sol.stats, sol.success,
                                   opt.build_time, res, sim, em, series, G))
@@ -260,8 +298,8 @@ class Results:
             chk.append([t.task, resid, f"{s.get('one_step_pos', float('nan')) * 1000:.3f}",
                         f"{s.get('drift_pos', float('nan')) * 1000:.2f}",
                         f"{np.degrees(s.get('drift_angle', float('nan'))):.2f}", f"{s.get('step_residual', float('nan')):.1e}"])
-        resim = markdown_table(["task", "residuals of the optimised solution", "one-step defect [mm]",
-                                "open-loop re-sim drift pos [mm]",
+        resim = markdown_table(["task", "residuals of the optimised solution", "one-step defect [mm] (off-branch start)",
+                                "open-loop re-sim drift pos [mm] (on-branch start)",
                                 "re-sim drift angle [deg]", "forward-step residual"], chk)
         em = []
         for t in self.tasks:
@@ -300,7 +338,10 @@ class Results:
             if t.resim:
                 # Re-simulation is run and its drift reported (issue 6); agreement is measured, not assumed.
                 c[f"measured: {t.task}: forward re-simulation steps solved (residual < 1e-3)"] = t.resim["step_residual"] < 1e-3
-                c[f"measured: {t.task}: one forward step reproduces the optimised step (< 1 mm)"] = t.resim["one_step_pos"] < 1e-3
+                # penalty: Newton started off the optimised branch (extrapolation) -- the implicit step's
+                # roots are not unique at large h; time stepping: the step's NCP re-solved from the optimum
+                c[f"measured: {t.task}: one forward step from the optimised state lands on the optimised step (< 1 mm)"] = t.resim["one_step_pos"] < 1e-3
+                c[f"measured: {t.task}: open-loop re-simulation stays within 1 cm of the optimised path"] = t.resim["drift_pos"] < 0.01
             fin = t.series["q"][-1]
             if t.task.startswith("disk_env"):
                 c[f"{t.task}: terminal x reached"] = abs(fin[0] - tk.GEOMETRY["disk_env"]["x_final"]) < 1e-6
@@ -313,9 +354,14 @@ class Results:
             e = t.emergent
             if t.task == "disk_env":
                 c["claim: (i) environment carries the object (e0/e1 impulse > finger impulse)"] = e["env_impulse_total"] > e["finger_impulse_total"]
+                c["measured: (i) both fingers touch the disk (f_N > 0.1 N)"] = all(np.isfinite(v) for v in e["first_contact"].values())
                 c["claim: (i) handover H0 -> H1 emerges"] = bool(e["handover"])
+                c["claim: (i) rolling on e1 without slip (< 5 mm/s while e1 alone carries the disk)"] = (
+                    e["e1_rolling_max_slip"] is not None and e["e1_rolling_max_slip"] < 5e-3)
             if t.task == "disk_env_lift":
                 c["claim: (i') object lifted off the edges for >= 10 % of T"] = e["lifted_fraction"] >= 0.1
+                c["measured: (i') e1 impulse below 10 % of the weight's impulse"] = (
+                    e["e1_impulse"] < 0.1 * tk.GEOMETRY["disk_env"]["disk"]["mass"] * tk.G0 * t.spec.T)
             if t.task == "capsule_gripper":
                 c["claim: (ii) environment edges other than the floor are used"] = len([x for x in e["edges_used"] if x != "P2P3"]) >= 1
             if t.task == "disk_three":
@@ -332,16 +378,35 @@ class Results:
                          + (f" vs the paper's {pn} ({_count_note(t)})" if pn != "-" else "")
                          + f"; IPOPT {t.status} after {t.iterations} iterations in {t.solve_time:.1f} s over "
                          f"{len(t.stats)} homotopy stages. {_claim_text(t)}.")
+        rs_lines = []
+        for t in self.tasks:
+            if t.resim:
+                rs_lines.append(f"{t.task} {t.resim['drift_pos'] * 1000:.1f} mm (off-branch one-step defect "
+                                f"{t.resim['one_step_pos'] * 1000:.1f} mm, worst step residual {t.resim['step_residual']:.1e})")
+        if rs_lines:
+            lines += ["", "- Forward re-simulation (controls replayed, each implicit step solved on its own, started at the "
+                      "optimised step shifted to the re-simulated state): drift of the object's position " + "; ".join(rs_lines)
+                      + ". At these h the implicit step of the stiff spring (penalty) or the step's complementarity "
+                      "problem (time stepping) has several solutions; a start off the optimised branch lands on another "
+                      "one (the one-step defect), and once the open loop leaves the branch the drift grows."]
         lines += ["",
                   "- The figures' geometry (edges, sizes, masses, limits, weights) is not in the text; ours is in "
                   "`tasks.GEOMETRY`, fixed for all modes.",
                   "- Linear solver: MUMPS (the paper used MA57 from HSL, unavailable here).",
                   "- Penalty model: the tangential force is written f_T = mu sigma f_N with |sigma| <= 1 (eq. 3 exact) and "
                   "the funnel (eq. 4-5) carries an elastic slack with an exact L1 penalty; the homotopy opens the funnel "
-                  "first and closes it to c3 = 1 mm/s. Both are reformulations for the interior point method, the model is eq. 2-7. "
-                  "With the paper's crude guess (x_0 at every stage) the fingers start 10 cm away where the exponential "
-                  "spring gives no gradient, and in task (i) the optimiser keeps the funnel slack (the disk slips along the "
-                  "edges under the environment's free friction) instead of using the fingers: the funnel-excess check flags it.",
+                  "first and closes it to c3 = 1 mm/s; the normal-force controls are ln f_N, so that eq. 7 is affine in the "
+                  "gap. These are reformulations for the interior point method, the model is eq. 2-7. "
+                  "With the paper's crude guess (x_0 at every stage) the fingers of task (i) start 10 cm away where the "
+                  "exponential spring gives no gradient, and the optimiser then kept the funnel slack (the disk slid along the "
+                  "edges under the environment's free friction) instead of using the fingers. Task (i) therefore starts from a "
+                  "kinematically consistent guess (disk rolling on e1 along the suggested x; a finger carried over the disk "
+                  "without slip while inside its workspace, the other engaging when it leaves it) and from the second funnel "
+                  "stage; (i') from a squeeze-and-lift guess. Where and how long the fingers push, and whether the handover "
+                  "and the lift survive, is the optimiser's and is measured above.",
+                  "- Paper mode solves each task at the fast-mode N first (whole homotopy), interpolates that solution to the "
+                  "paper's N and solves the last homotopy stage there (`interpolate_guess`); the iterations and times of both "
+                  "levels are summed in the table.",
                   "- Time stepping: 9a-c are kept as a >= 0, b >= 0 and the products a b (scaled) are penalised in the "
                   "cost with a weight rho raised 1 -> 10 -> 100 over the homotopy (a Scholtes bound a b <= eps is in the "
                   "code but left inactive, eps = 1e3); IPOPT runs with the monotone barrier update. The residual "
@@ -369,7 +434,12 @@ def _claim_text(t: TaskResult) -> str:
     e = t.emergent
     if t.task.startswith("disk_env"):
         fc = e["first_contact"]
-        return (f"first contact H0 {fc['H0']:.2f} s, H1 {fc['H1']:.2f} s, handover {'yes' if e['handover'] else 'no'}, "
+        ho = f"handover at {e['handover_time']:.2f} s" if e["handover"] else "no handover"
+        rs_ = e.get("e1_rolling_max_slip")
+        roll = f", max slip on e1 while rolling on it {rs_ * 1000:.1f} mm/s" if rs_ is not None else ""
+        return (f"first contact H0 {fc['H0']:.2f} s, H1 {fc['H1']:.2f} s, {ho} (both fingers on the disk for "
+                f"{e['both_fingers_in_contact_s']:.2f} s), contact time H0 {e['finger_contact_s']['H0']:.2f} s / "
+                f"H1 {e['finger_contact_s']['H1']:.2f} s, max finger force {max(e['finger_max_force'].values()):.1f} N{roll}, "
                 f"environment share of the normal force {e['env_share_of_support']:.0%}, lifted {e['lifted_fraction']:.0%} of T")
     if t.task == "disk_three":
         return (f"contact switches {e['gait_switches']}, min pair force {e['min_pair_force']:.2f} N, "

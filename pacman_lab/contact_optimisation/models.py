@@ -201,6 +201,11 @@ def normal_force(g_n, f_n0, f_hat, g_hat, z_cap=12.0):
     return f_n0 * ca.exp(z)
 
 
+def log_normal_force(g_n, f_n0, f_hat, g_hat):
+    """ln of eq. 2: ln f_N = ln f_N0 + (g_N / hat g_N) ln(hat f_N / f_N0) -- affine in the gap."""
+    return ca.log(f_n0) + ca.log(f_hat / f_n0) * g_n / g_hat
+
+
 def funnel_bound(g_n, c1, c2, c3, z_max=6.0):
     """Sliding-velocity funnel upper bound, eq. 5: exp(c1 (g_N + c2)) + c3.
 
@@ -234,6 +239,9 @@ class PenaltyModel:
     edges: Sequence[Edge]
     gravity: tuple[float, float] = (0.0, -9.81)  # m/s^2
     env_funnel: tuple[float, float, float] | None = None  # (c1, c2, c3) fixed for environment contacts
+    # the normal-force controls are z = ln f_N (eq. 7 then reads z = ln f_N(g_N), affine in g_N):
+    # the same model, but open contacts (f_N ~ 1e-20 N) and loaded ones (~10 N) get the same scale
+    log_force: bool = True
 
     @property
     def n_fingers(self) -> int:
@@ -278,13 +286,15 @@ class PenaltyModel:
         return out
 
     def forces(self, u, mu):
-        """(a, f_N, f_T) from u = [a, f_N, sigma]: f_T = mu sigma f_N with |sigma| <= 1 (eq. 3).
+        """(a, f_N, f_T) from u = [a, f_N (or ln f_N), sigma]: f_T = mu sigma f_N with |sigma| <= 1 (eq. 3).
 
         Writing the tangential force through the friction utilisation sigma makes eq. 3 a simple bound
         and avoids the degenerate sliver |f_T| <= mu f_N ~ 0 of contacts that are open, which stalls
         an interior-point method (its barrier would need slacks of ~1e-10).
         """
         a, fn, sig = self.split_u(u)
+        if self.log_force:
+            fn = ca.exp(fn)
         return a, fn, mu * sig * fn
 
     def dynamics(self, x, u, mu):
@@ -311,7 +321,8 @@ class PenaltyModel:
 
         Returns (equalities, inequalities >= 0):
           * eq. 6 implicit midpoint: x_k+1 - x_k - h F(x_bar_k, u_k) = 0, with x_bar_k = (x_k + x_k+1)/2;
-          * eq. 7: f_N,k - f_N(g_N(x_bar_k)) = 0 (forces at the midpoint, no "causality violation");
+          * eq. 7: f_N,k - f_N(g_N(x_bar_k)) = 0 (forces at the midpoint, no "causality violation"),
+            written ln f_N,k - ln f_N(g_N(x_bar_k)) = 0 when ``log_force``;
           * eq. 3: |f_T| <= mu f_N holds through the bound |sigma| <= 1 (see ``forces``);
           * eq. 4-5: b(g_N) + s -/+ g_T dot >= 0 at the midpoint, s >= 0 an elastic slack (exact L1
             penalty in the cost): the funnel is always feasible and its residual max(s) is reported.
@@ -322,7 +333,10 @@ class PenaltyModel:
         eq = [xk1 - xk - h * self.dynamics(xbar, u, mu), xbar - 0.5 * (xk + xk1)]
         ineq = []
         for i, (g, n, t, p, slip) in enumerate(self.contacts(xbar)):
-            eq.append(fn[i] - normal_force(g, f_n0, f_hat, g_hat))
+            if self.log_force:
+                eq.append(fn[i] - log_normal_force(g, f_n0, f_hat, g_hat))
+            else:
+                eq.append(fn[i] - normal_force(g, f_n0, f_hat, g_hat))
             if i >= self.n_fingers and self.env_funnel is not None:
                 # environment contacts: the calibrated funnel from the first homotopy stage, so that
                 # the environment's (free) friction can never act as an actuator through slip

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .models import PenaltyModel, TimeSteppingModel, funnel_bound, normal_force
+from .models import PenaltyModel, TimeSteppingModel, funnel_bound, log_normal_force, normal_force
 from .transcription import MultiStageProblem
 
 
@@ -81,6 +81,8 @@ def penalty_trajectories(model: PenaltyModel, prob: MultiStageProblem, W: np.nda
     F = model.n_fingers
     nc = model.n_contacts
     a, fn, sig = U[: 2 * F], U[2 * F : 2 * F + nc], U[2 * F + nc : 2 * F + 2 * nc]
+    if model.log_force:
+        fn = np.exp(fn)
     slack = U[2 * F + 2 * nc :]
     bnd = np.array(ca.Function("b", [xs], [ca.vertcat(*[funnel_bound(c[0], p[3], p[4], p[5]) for c in cs])]).map(prob.N)(Xb))
     fn_model = np.array(ca.Function("fn", [xs], [ca.vertcat(*[normal_force(c[0], p[0], p[1], p[2]) for c in cs])]).map(prob.N)(Xb))
@@ -112,7 +114,8 @@ def resimulate_penalty(model: PenaltyModel, prob: MultiStageProblem, W: np.ndarr
     x0s, x1s, us = ca.SX.sym("x0", nx), ca.SX.sym("x1", nx), ca.SX.sym("u", nu)
     xb = 0.5 * (x0s + x1s)
     # eq. 7: the normal forces follow the state at the midpoint (not replayed)
-    fn = ca.vertcat(*[normal_force(c[0], p[0], p[1], p[2]) for c in model.contacts(xb)])
+    law = log_normal_force if model.log_force else normal_force
+    fn = ca.vertcat(*[law(c[0], p[0], p[1], p[2]) for c in model.contacts(xb)])
     u_eff = ca.vertcat(us[: 2 * F], fn, us[2 * F + nc :])
     r = x1s - x0s - h * model.dynamics(xb, u_eff, p[6])
     R = ca.Function("R", [x1s, x0s, us], [r])
@@ -122,11 +125,13 @@ def resimulate_penalty(model: PenaltyModel, prob: MultiStageProblem, W: np.ndarr
     xk = X[:, 0].copy()
     sim = [xk.copy()]
     worst = 0.0
-    def forward(x_now, x_prev, uk):
-        """Newton from the constant-velocity extrapolation, then from x_k: the stiff springs make a
-        start at x_k alone fail on many steps (h >> the spring's period)."""
+    def forward(x_now, x_prev, uk, hint=None):
+        """Newton on eq. 6-7 for x_k+1. Starts: ``hint`` (the optimised step shifted to the current
+        state: at large h the implicit midpoint step of a stiff spring has several roots, and this
+        selects the optimiser's branch), then the constant-velocity extrapolation, then x_k."""
         best = None
-        for start in (2 * x_now - x_prev, x_now):
+        starts = ([hint] if hint is not None else []) + [2 * x_now - x_prev, x_now]
+        for start in starts:
             z, nr, _ = _newton(lambda zz: R(zz, x_now, uk), lambda zz: J(zz, x_now, uk), start)
             if best is None or nr < best[1]:
                 best = (z, nr)
@@ -134,13 +139,15 @@ def resimulate_penalty(model: PenaltyModel, prob: MultiStageProblem, W: np.ndarr
                 break
         return best
 
-    one_step = 0.0  # local defect: one forward step from the optimised x_k vs the optimised x_k+1
+    # local defect: one forward step from the optimised x_k, Newton started WITHOUT the optimised
+    # x_k+1 (extrapolation), vs the optimised x_k+1 -- measures the non-uniqueness of the step
+    one_step = 0.0
     x_prev = xk.copy()
     for k in range(prob.N):
         uk = U[:, k]
         zl, _ = forward(X[:, k], X[:, k - 1] if k else X[:, 0], uk)
         one_step = max(one_step, float(np.abs(zl[:2] - X[:2, k + 1]).max()))
-        z, nr = forward(xk, x_prev, uk)
+        z, nr = forward(xk, x_prev, uk, hint=X[:, k + 1] + (xk - X[:, k]))
         worst = max(worst, nr)
         x_prev, xk = xk, z
         sim.append(xk.copy())
@@ -232,6 +239,8 @@ def resimulate_ts(model: TimeSteppingModel, prob: MultiStageProblem, W: np.ndarr
     lbg = np.r_[np.zeros(6), np.zeros(ng - 6)]
     ubg = np.r_[np.zeros(6), np.full(ng - 6, np.inf)]
     lbx = np.r_[np.full(6, -np.inf), np.zeros(4 * c)]
+    # the same impulse bounds as the NLP (50 lambda_ref): keeps a failing step from running away
+    ubx = np.r_[np.full(6, np.inf), np.full(4 * c, 50.0)]
     tr = ts_trajectories(model, prob, W, p)
     Q, V = tr["Q"], tr["V"]
     lay = prob.layout
@@ -240,7 +249,7 @@ def resimulate_ts(model: TimeSteppingModel, prob: MultiStageProblem, W: np.ndarr
         qh, vh = Q[3:, k + 1], V[3:, k + 1]
         z0 = np.r_[start_q, V[:3, k + 1], W[lay.slice("lam_n"), k] / lam_ref, W[lay.slice("lam_t"), k] / lam_ref,
                    W[lay.slice("gam"), k] / v_ref]
-        r = solver(x0=z0, p=np.r_[qs, vs, qh, vh], lbx=lbx, lbg=lbg, ubg=ubg)
+        r = solver(x0=np.clip(z0, lbx, ubx), p=np.r_[qs, vs, qh, vh], lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
         return np.array(r["x"]).ravel(), float(r["f"]), qh, vh
 
     q, v = Q[:, 0].copy(), V[:, 0].copy()
@@ -248,7 +257,8 @@ def resimulate_ts(model: TimeSteppingModel, prob: MultiStageProblem, W: np.ndarr
     for k in range(prob.N):
         zl, _, _, _ = step(Q[:, k], V[:, k], k, Q[:3, k + 1])  # from the optimised state: local defect
         one_step = max(one_step, float(np.abs(zl[:2] - Q[:2, k + 1]).max()))
-        zs, gap_k, qh, vh = step(q, v, k, q[:3] + h * v[:3])
+        # open loop: started at the optimised step shifted to the re-simulated state (branch selection)
+        zs, gap_k, qh, vh = step(q, v, k, Q[:3, k + 1] + (q[:3] - Q[:3, k]))
         worst = max(worst, gap_k)
         q, v = np.r_[zs[0:3], qh], np.r_[zs[3:6], vh]
         sim.append(q[:3].copy())

@@ -21,7 +21,7 @@ import casadi as ca
 import numpy as np
 
 from .models import (Capsule, Disk, Edge, Finger, PenaltyModel, PenaltyParams, TimeSteppingModel,
-                     edge_from_points, independent_fingers, normal_force, parallel_gripper)
+                     edge_from_points, independent_fingers, log_normal_force, normal_force, parallel_gripper)
 from .transcription import Layout, MultiStageProblem
 
 G0 = 9.81
@@ -36,6 +36,9 @@ GEOMETRY: dict = {
         "edges": {"e0": {"point": (0.0, 0.0), "normal": (_S20, _C20)},
                   "e1": {"point": (0.0, 0.0), "normal": (-_S20, _C20)}},
         "finger_radius": 0.01,  # m
+        "slope_deg": 20.0,  # deg, slope of e0 and e1
+        "approach_time": 1.0,  # s, fingers' approach in the initial guess
+        "guess_push_force": 1.0,  # N, finger force of the initial guess (sets its gap by eq. 2)
         "finger_start": {"H0": (-0.16, 0.16), "H1": (0.22, 0.24)},  # m, away from the object
         "workspace_x": {"H0": (-0.30, 0.10), "H1": (0.12, 0.50)},  # m, horizontal limits (Fig. 3)
         "workspace_y": (-0.05, 0.40),  # m
@@ -130,8 +133,15 @@ def _penalty_problem(name: str, model: PenaltyModel, N: int, T: float, mu: float
                      ref: np.ndarray, ref_w: np.ndarray, weights: dict, force_w: np.ndarray,
                      x_lb: np.ndarray, x_ub: np.ndarray, u_lb: np.ndarray, u_ub: np.ndarray,
                      terminal: dict[int, float], pairs: list[tuple[int, int]], eps_pair: float,
-                     F_ref: float, meta: dict) -> MultiStageProblem:
-    """NLP (13) for the penalty model: stage column w_k = [x_bar_k, u_k, x_k+1] (eq. 6-7)."""
+                     F_ref: float, meta: dict, guess_positions: np.ndarray | None = None,
+                     homotopy: list[PenaltyParams] | None = None,
+                     funnel_penalty: list[float] | None = None) -> MultiStageProblem:
+    """NLP (13) for the penalty model: stage column w_k = [x_bar_k, u_k, x_k+1] (eq. 6-7).
+
+    ``guess_positions`` (3 + 2F, N+1): optional configuration trajectory (object pose, fingertips)
+    for the initial guess; velocities, accelerations and the eq. 2 forces are derived from it.
+    Without it the guess is the paper's crude one: x_0 mapped to every stage (Sec. IV-C).
+    """
     nx, nu, nc, F = model.nx, model.nu, model.n_contacts, model.n_fingers
     h = T / N
     layout = Layout([("xbar", nx), ("u", nu), ("x", nx)])
@@ -160,9 +170,15 @@ def _penalty_problem(name: str, model: PenaltyModel, N: int, T: float, mu: float
     lbg = np.r_[np.zeros(n_eq), np.zeros(n_in + n_extra)]
     ubg = np.r_[np.zeros(n_eq), np.full(n_in + n_extra, np.inf)]
     xs = np.r_[0.05, 0.05, 1.0, 0.1, 0.1, 1.0, np.full(2 * F, 0.05), np.full(2 * F, 0.1)]
-    us = np.r_[np.ones(2 * F), np.full(nc, F_ref), np.ones(nc), np.full(nc, 0.1)]
+    f_s = 5.0 if model.log_force else F_ref  # scale of the force controls (ln f_N: a few e-folds)
+    us = np.r_[np.ones(2 * F), np.full(nc, f_s), np.ones(nc), np.full(nc, 0.1)]
     w_scale = np.r_[xs, us, xs]
-    gs_eq = np.r_[xs, xs, np.full(nc, F_ref)]
+    gs_eq = np.r_[xs, xs, np.full(nc, 1.0 if model.log_force else F_ref)]
+    if model.log_force:  # physical force bounds -> bounds on ln f_N
+        u_lb, u_ub = u_lb.copy(), u_ub.copy()
+        fsl = slice(2 * F, 2 * F + nc)
+        u_ub[fsl] = np.log(u_ub[fsl])
+        u_lb[fsl] = np.where(u_lb[fsl] > 0, np.log(np.maximum(u_lb[fsl], 1e-300)), -np.inf)
     g_scale = np.r_[gs_eq, np.full(2 * nc, 0.1), np.full(n_extra, 0.05 if n_extra else 1)]
     if pairs:
         g_scale[-len(pairs):] = F_ref
@@ -170,22 +186,37 @@ def _penalty_problem(name: str, model: PenaltyModel, N: int, T: float, mu: float
     ubw = np.tile(np.r_[x_ub, u_ub, x_ub][:, None], (1, N))
     for i, v in terminal.items():
         lbw[nx + nu + i, -1] = ubw[nx + nu + i, -1] = v
-    # initial guess: x_0 mapped to all stages ("crudely", Sec. IV-C), contact forces from eq. 2 there
-    pp = PENALTY_HOMOTOPY[0]
+    homotopy = PENALTY_HOMOTOPY if homotopy is None else homotopy
+    funnel_penalty = FUNNEL_PENALTY if funnel_penalty is None else funnel_penalty
+    pp = homotopy[0]
     guess = np.zeros((layout.size, N))
     xsym = ca.SX.sym("x", nx)
-    fn_expr = ca.vertcat(*[normal_force(c[0], pp.f_n0, pp.f_hat, pp.g_hat) for c in model.contacts(xsym)])
+    force_law = log_normal_force if model.log_force else normal_force
+    fn_expr = ca.vertcat(*[force_law(c[0], pp.f_n0, pp.f_hat, pp.g_hat) for c in model.contacts(xsym)])
     fn_fun = ca.Function("fn", [xsym], [fn_expr])
+    if guess_positions is None:
+        X = np.repeat(x0[:, None], N + 1, axis=1)  # the paper's crude guess: x_0 at every stage (Sec. IV-C)
+    else:
+        # positions given; velocities by differences so that the guess satisfies eq. 6 for the
+        # configuration rows (the object's velocity rows are left to the solver)
+        P = np.asarray(guess_positions, float)
+        V = np.zeros_like(P)
+        V[:, 1:-1] = (P[:, 2:] - P[:, :-2]) / (2 * h)
+        X = np.r_[P[:3], V[:3], P[3:], V[3:]]
+        X[:, 0] = x0
+    X = np.clip(X, x_lb[:, None], x_ub[:, None])
+    X[:, 0] = x0
     for k in range(N):
-        xg = x0.copy()  # the paper's crude guess: x_0 mapped to every stage (Sec. IV-C)
-        fng = np.minimum(np.array(fn_fun(xg)).ravel(), u_ub[2 * F : 2 * F + nc])
-        ug = np.r_[np.zeros(2 * F), fng, np.zeros(nc), np.zeros(nc)]
-        guess[:, k] = np.r_[xg, ug, xg]
+        xb = 0.5 * (X[:, k] + X[:, k + 1])
+        fng = np.minimum(np.array(fn_fun(xb)).ravel(), u_ub[2 * F : 2 * F + nc])
+        a = np.clip((X[6 + 2 * F :, k + 1] - X[6 + 2 * F :, k]) / h, u_lb[: 2 * F], u_ub[: 2 * F])
+        ug = np.r_[a, fng, np.zeros(nc), np.zeros(nc)]
+        guess[:, k] = np.r_[xb, ug, X[:, k + 1]]
     w_init = np.r_[x0, np.r_[np.zeros(2 * F), np.array(fn_fun(x0)).ravel(), np.zeros(2 * nc)], x0]
     return MultiStageProblem(
         name=name, N=N, h=h, layout=layout, nx=nx, stage=stage, lbg=lbg, ubg=ubg, lbw=lbw, ubw=ubw,
         w_init=w_init, ref=ref, p_names=["f_N0", "f_hat", "g_hat", "c1", "c2", "c3", "mu", "rho_funnel"],
-        homotopy=[np.r_[pp_vector(p, mu), r] for p, r in zip(PENALTY_HOMOTOPY, FUNNEL_PENALTY)], w_scale=w_scale, g_scale=g_scale,
+        homotopy=[np.r_[pp_vector(p, mu), r] for p, r in zip(homotopy, funnel_penalty)], w_scale=w_scale, g_scale=g_scale,
         guess=guess, meta=meta)
 
 
@@ -227,9 +258,74 @@ def build_disk_env(N: int, lift_variant: bool = False) -> tuple[PenaltyModel, Mu
     # guess of the object height along the suggested path: resting in the groove / on e1
     ref[1] = (disk.radius + g_eq) / _C20 + np.abs(ref[0]) * _S20 / _C20
     ref_w = np.r_[ref_w[0], 0.0, 0.0]
+    guess = _disk_env_guess(G, x0, t, ref[0], lift_variant, x_lb, x_ub)
     prob = _penalty_problem(spec.key, model, N, spec.T, mu, x0, ref, ref_w, w, force_w, x_lb, x_ub, u_lb, u_ub,
-                            terminal, [], 0.0, weight, {"spec": spec, "x0": x0})
+                            terminal, [], 0.0, weight, {"spec": spec, "x0": x0}, guess_positions=guess,
+                            # with fingers at the disk in the guess, the wide-open first stage is not
+                            # needed (and lets the environment's friction act as an actuator): start closed
+                            homotopy=PENALTY_HOMOTOPY[1:], funnel_penalty=FUNNEL_PENALTY[1:])
     return model, prob
+
+
+def _disk_env_guess(G: dict, x0: np.ndarray, t: np.ndarray, ref_x: np.ndarray, lift: bool,
+                    x_lb: np.ndarray, x_ub: np.ndarray) -> np.ndarray:
+    """Configuration guess (3 + 4, N+1) for task (i)/(i'): the object on its suggested x path.
+
+    Task (i): the disk rolls on e1 (theta = -s/R at the resting gap of its weight). A round tip
+    that neither slips nor separates travels around the disk at the rate R/(R + r) of the disk's
+    rotation (eq. 4 with zero sliding velocity), so a pushing finger starts at the disk's rear
+    (the up-slope push direction) and is carried over its top. The guess lets the pushing finger
+    ride along until it would leave its workspace, then the other one engages at the rearmost point
+    of the disk it can reach; a free finger waits at its workspace limit. Task (i'): the disk lifted
+    2 cm and squeezed between the fingers on its left and right. The fingers approach from their
+    start positions within ``approach_time``. Forces are not guessed: eq. 2 gives them.
+    """
+    R, r = G["disk"]["radius"], G["finger_radius"]
+    pp = PENALTY_HOMOTOPY[-1]
+    a = np.radians(G["slope_deg"])
+    m = G["disk"]["mass"]
+    g_e1 = spring_gap(m * G0 * np.cos(a), pp)
+    xs = np.r_[0.0, ref_x]
+    y = (R + g_e1 + np.abs(xs) * np.sin(a)) / np.cos(a)
+    th = -xs / np.cos(a) / R  # rolling without slip on e1 (clockwise when moving right)
+    tt = np.r_[0.0, t]
+    ta = G["approach_time"]
+    d = R + r + spring_gap(G["guess_push_force"], pp)  # centre-to-tip distance at the pushing force
+    if lift:
+        y = y + 0.02 * smoothstep((tt - ta) / ta)
+        th = np.zeros_like(xs)
+    y[0] = x0[1]
+    kappa = R / (R + r)
+    tips = np.zeros((4, tt.size))
+    lo = [x_lb[6], x_lb[8]]
+    hi = [x_ub[6], x_ub[8]]
+    rear = np.radians(180.0 + G["slope_deg"])
+    active, phi = 0, rear
+    for k in range(tt.size):
+        c = np.array([xs[k], y[k]])
+        if lift:
+            tips[:, k] = np.r_[c + d * np.array([-1.0, 0.0]), c + d * np.array([1.0, 0.0])]
+            continue
+        if k > 0:
+            phi += kappa * (th[k] - th[k - 1])  # carried over the disk without slip
+        p = c + d * np.array([np.cos(phi), np.sin(phi)])
+        if not lo[active] <= p[0] <= hi[active]:
+            # handover in the guess: the other finger takes the rearmost point it can reach
+            active = 1 - active
+            for ang in np.linspace(rear, np.radians(60.0), 80):
+                q = c + d * np.array([np.cos(ang), np.sin(ang)])
+                if lo[active] <= q[0] <= hi[active]:
+                    phi = ang
+                    break
+            p = c + d * np.array([np.cos(phi), np.sin(phi)])
+        tips[2 * active : 2 * active + 2, k] = p
+        o = 1 - active
+        tips[2 * o : 2 * o + 2, k] = [np.clip(c[0], lo[o], hi[o]), c[1] + d + 0.03]  # waiting above
+    for j in range(2):
+        s_app = smoothstep(tt / ta)
+        start = x0[6 + 2 * j : 8 + 2 * j]
+        tips[2 * j : 2 * j + 2] = start[:, None] + s_app * (tips[2 * j : 2 * j + 2] - start[:, None])
+    return np.r_[xs[None], y[None], th[None], tips]
 
 
 def build_disk_three(N: int) -> tuple[PenaltyModel, MultiStageProblem]:

@@ -231,3 +231,33 @@ def jacobian_check(prob: MultiStageProblem, W: np.ndarray, p: np.ndarray, eps: f
         err = max(err, float(np.max(np.abs(fd - Jad[:, c]))))
         mag = max(mag, float(np.max(np.abs(Jad[:, c]))))
     return err, mag
+
+
+def interpolate_guess(coarse: MultiStageProblem, W_coarse: np.ndarray, fine: MultiStageProblem) -> np.ndarray:
+    """Initial guess for ``fine`` (same task, more intervals) from a solution of ``coarse``.
+
+    Every block of a stage column is interpolated linearly in time: blocks evaluated at the
+    interval midpoint (penalty model: x_bar_k and the piecewise-constant u_k of eq. 6-7) at
+    t_k + h/2, the others (x_k+1; time stepping: q_k+1, v_k+1, impulses) at t_k+1, with the fixed
+    column w_-1 (x_0) at t = 0. Impulses (lambda_N, lambda_T of eq. 8b) scale with h.
+    """
+    if [b for b, _ in coarse.layout.blocks] != [b for b, _ in fine.layout.blocks]:
+        raise ValueError("coarse and fine problems must have the same stage layout")
+    mid = {"xbar", "u"}
+    impulses = {"lam_n", "lam_t"}
+    G = np.zeros((fine.nw, fine.N))
+    for name, _ in coarse.layout.blocks:
+        sl = coarse.layout.slice(name)
+        if name in mid:
+            tc = (np.arange(coarse.N) + 0.5) * coarse.h
+            tf = (np.arange(fine.N) + 0.5) * fine.h
+            Y = W_coarse[sl]
+        else:
+            tc = np.arange(coarse.N + 1) * coarse.h
+            tf = np.arange(1, fine.N + 1) * fine.h
+            Y = np.c_[coarse.w_init[sl], W_coarse[sl]]
+        F = np.array([np.interp(tf, tc, row) for row in Y])
+        if name in impulses:
+            F *= fine.h / coarse.h
+        G[fine.layout.slice(name)] = F
+    return np.clip(G, fine.lbw, fine.ubw)
