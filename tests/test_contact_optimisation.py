@@ -161,3 +161,71 @@ def test_handover_and_lift_measurement_on_synthetic_forces():
     assert e["lifted_fraction"] == pytest.approx(0.5)
     fN[0, 9], fN[1, 9] = 1.0, 0.0  # H0 has the object at the end: not a handover any more
     assert not ch._penalty_claims("disk_env", tr, model, prob)["handover"]
+
+
+def test_capsule_gait_measurement_on_synthetic_impulses():
+    """Task (ii): wall hit, corner P3, one-finger rotation on the environment and the final slide are
+    measured from the impulse and state series."""
+    from pacman_lab.contact_optimisation import chapter as ch
+
+    model, prob = tasks.build("capsule_gripper", 10)
+    names, c, nt = model.contact_names(), model.n_contacts, model.n_tips
+    lam_ref = prob.meta["lam_ref"]
+    lam = np.zeros((c, 10))
+    lam[names.index("P2P3")] = lam_ref
+    lam[names.index("P3P4"), 3:5] = lam_ref  # wall and floor together: the corner, 2 steps
+    lam[names.index("H1"), 2:6] = lam_ref  # one finger rotates
+    Q = np.zeros((model.nq, 11))
+    Q[2] = np.linspace(np.pi / 2, -np.pi / 2, 11)  # 18 deg per step
+    Q[0, 4] = 0.03
+    slip = np.zeros((c, 10))
+    slip[names.index("P2P3"), 3] = 0.1
+    tr = {"names": names, "lamN": lam, "lamT": np.zeros((c, 10)), "slip": slip, "Q": Q, "h": prob.h,
+          "t": np.arange(11) * prob.h}
+    e = ch._ts_emergent("capsule_gripper", tr, model, lam_ref)
+    assert e["edges_used"] == ["P2P3", "P3P4"] and e["wall_P3P4_steps"] == 2
+    assert e["corner_P3_s"] == pytest.approx(2 * prob.h)
+    assert e["rotation_in_corner_deg"] == pytest.approx(36.0)
+    assert e["rotation_one_finger_on_env_deg"] == pytest.approx(72.0)
+    assert e["rotation_total_deg"] == pytest.approx(180.0)
+    assert e["slid_on_edges_cm"]["P2P3"] == pytest.approx(10 * prob.h) and e["slid_on_edges_cm"]["P3P4"] == 0.0
+    assert e["max_x_towards_P3_cm"] == pytest.approx(3.0)
+    assert e["fingers_in_contact_final_slide"] == 0
+    lam[:nt, 8:] = lam_ref
+    assert ch._ts_emergent("capsule_gripper", tr, model, lam_ref)["fingers_in_contact_final_slide"] == 2
+
+
+def test_capsule_guess_lays_on_floor_against_wall_then_pivots_in_corner():
+    """Task (ii) guess: on the suggested q_O, flat on P2P3 touching P3P4, then pivoting about the end
+    in corner P3 (gaps to both edges ~0), back at the start at T."""
+    import casadi as ca
+
+    model, prob = tasks.build("capsule_gripper", 40)
+    Q = prob.guess[prob.layout.slice("q")]
+    assert np.allclose(Q[2], prob.ref[2])
+    qs, vs = ca.SX.sym("q", model.nq), ca.SX.sym("v", model.nq)
+    gap = ca.Function("g", [qs, vs], [ca.vertcat(*[x[0] for x in model.contacts(qs, vs)])])
+    names = model.contact_names()
+    G = np.array([np.array(gap(Q[:, k], np.zeros(model.nq))).ravel() for k in range(40)]).T
+    pivot = (Q[2] < 0) & (prob.ref[2] > -1.4)  # pivoting, before the slide back
+    assert pivot.sum() > 5
+    assert np.abs(G[names.index("P2P3"), pivot]).max() < 2e-3
+    assert np.abs(G[names.index("P3P4"), pivot]).max() < 2e-3
+    assert np.all(G[2:] > -2e-3)  # no edge penetrated by the guess
+    assert np.allclose(Q[:3, -1], tasks.GEOMETRY["capsule_gripper"]["object_final"])
+
+
+def test_three_finger_time_stepping_keeps_pairwise_contact_rows():
+    """Task (iii'): the pairwise two-finger inequalities (Sec. IV-A) are rows of the NLP, in impulse form,
+    and the guess (squeeze held, disk turning under the fingers) satisfies them."""
+    model, prob = tasks.build("disk_three_ts", 10)
+    G = tasks.GEOMETRY["disk_three"]
+    nq, c = model.nq, model.n_contacts
+    n_rows = nq + 3 + 8 * c + model.hand.nq + 0 + 3
+    assert prob.lbg.size == n_rows and np.all(prob.lbg[-3:] == 0) and np.all(np.isinf(prob.ubg[-3:]))
+    lam = prob.guess[prob.layout.slice("lam_n")]
+    h = prob.h
+    for i, j in [(0, 1), (1, 2), (2, 0)]:
+        assert np.all(lam[i] + lam[j] >= G["eps_pair"] * h)
+    Q = prob.guess[prob.layout.slice("q")]
+    assert np.allclose(Q[2], prob.ref[2]) and np.allclose(Q[3:], Q[3:, :1])  # fingers still, disk turning

@@ -47,6 +47,12 @@ model (the funnel opened, then closed to c3 = 1 mm/s, with a growing exact penal
 and of the time-stepping complementarity penalty are listed beside them. Task (i) starts from a
 kinematically consistent guess (the disk rolling on e1 along the suggested x, a finger carried
 over the disk without slip while it stays in its workspace) and skips the wide-open first stage.
+Task (ii) starts from the gait the text describes, on the suggested rotation: the capsule tipped
+onto P2P3 against wall P3P4, pivoted about its end in corner P3, slid back; the hexagon puts P3
+close enough to the start that the capsule cannot lie down without meeting P3P4. Task (iii') is
+"the same problem" as (iii): it keeps the pairwise two-finger contact inequalities (in impulse
+form) and starts from the squeeze held while the disk turns under the fingers. In every task the
+optimiser keeps forces, contacts and timing free; what survives is measured below.
 """),
     code("""
 contact_tasks.GEOMETRY
@@ -96,13 +102,22 @@ figs["disk_env_lift"]
     md("""
 ## Task (ii): capsule, underactuated gripper, six-edge polygon (Figs 5-6)
 
-Time-stepping model; impulses are shown divided by h (mean forces over a step).
+Time-stepping model; impulses are shown divided by h (mean forces over a step). The text
+(Sec. VI-A.2): the capsule is grasped and lifted, dropped so that it lays on P2P3 after hitting
+P3P4 (bumps in lambda_N^23 and lambda_N^34), rotated with one finger with its end in corner P3,
+sliding on P2P3 and P3P4, and finally slid back on P2P3 by both fingers. The Results measure each
+of these (wall hit, corner contact time, rotation done with one finger on the environment, slid
+distance per edge, fingers in contact in the final slide).
 """),
     code("""
 figs["capsule_gripper"]
 """),
     md("""
 ## Task (iii): in-hand rotation with three fingers (Figs 7-8), and with time stepping
+
+Penalty model (no slip) first; then the time-stepping variant, "where sliding between fingers and
+object is allowed and exploited" (Sec. VI-B): its finger sliding speed at the contacts and the
+distance slid per finger are measured in the Results.
 """),
     code("""
 figs["disk_three"]

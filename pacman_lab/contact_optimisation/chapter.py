@@ -217,7 +217,32 @@ def _ts_emergent(task, tr, model, lam_ref) -> dict:
     out["max_slip_in_contact"] = {n: float(np.abs(tr["slip"][i][act[i]]).max()) if act[i].any() else 0.0
                                   for i, n in enumerate(names)}
     out["final_rotation_deg"] = float(np.degrees(tr["Q"][2, -1]))
+    if task == "capsule_gripper":
+        out.update(_capsule_gait(tr, act, names, nt))
     return out
+
+
+def _capsule_gait(tr, act, names, nt) -> dict:
+    """Task (ii), the gait of Sec. VI-A.2 measured: the hit on wall P3P4, the corner P3 (P2P3 and
+    P3P4 both carrying impulse), the rotation done with one finger while the object rests on the
+    environment, sliding on P2P3/P3P4, and the fingers in contact during the final slide back."""
+    i23, i34 = names.index("P2P3"), names.index("P3P4")
+    Q, h = tr["Q"], tr["h"]
+    dth = np.abs(np.diff(Q[2]))  # rotation over interval k (impulses of column k act in it)
+    n_f = act[:nt].sum(axis=0)
+    on_env = act[nt:].any(axis=0)
+    corner = act[i23] & act[i34]
+    last = tr["t"][1:] > 0.8 * tr["t"][-1]
+    slid = {n: float(np.abs(tr["slip"][i][act[i]]).sum() * h) for i, n in ((i23, "P2P3"), (i34, "P3P4"))}
+    return {"wall_P3P4_steps": int(act[i34].sum()),
+            "wall_P3P4_impulse": float(tr["lamN"][i34].sum()),
+            "corner_P3_s": float(corner.sum() * h),
+            "rotation_in_corner_deg": float(np.degrees(dth[corner].sum())),
+            "rotation_one_finger_on_env_deg": float(np.degrees(dth[(n_f == 1) & on_env].sum())),
+            "rotation_total_deg": float(np.degrees(dth.sum())),
+            "slid_on_edges_cm": {k: 100 * v for k, v in slid.items()},
+            "max_x_towards_P3_cm": float(100 * (Q[0].max() - Q[0, 0])),
+            "fingers_in_contact_final_slide": int(act[:nt, last].any(axis=1).sum())}
 
 
 # ============================================================================ run
@@ -363,7 +388,18 @@ class Results:
                 c["measured: (i') e1 impulse below 10 % of the weight's impulse"] = (
                     e["e1_impulse"] < 0.1 * tk.GEOMETRY["disk_env"]["disk"]["mass"] * tk.G0 * t.spec.T)
             if t.task == "capsule_gripper":
-                c["claim: (ii) environment edges other than the floor are used"] = len([x for x in e["edges_used"] if x != "P2P3"]) >= 1
+                # Sec. VI-A.2: "lays on P2P3 after hitting P3P4 (bumps in lambda_N^23 and lambda_N^34). Then,
+                # with the circular part pushed to corner P3, the object is rotated with only one finger by
+                # sliding it on edges P2P3 and P3P4. Finally both fingers grasp the object and [...] slide it
+                # on edge P2P3 to the initial position."
+                c["claim: (ii) the capsule hits wall P3P4 (lambda_N^34 > 0.1 lambda_ref at some step)"] = e["wall_P3P4_steps"] >= 1
+                c["claim: (ii) corner P3 used (P2P3 and P3P4 carry impulse at the same step)"] = e["corner_P3_s"] > 0
+                c["claim: (ii) >= 45 deg of the rotation done with one finger, the object on the environment"] = (
+                    e["rotation_one_finger_on_env_deg"] >= 45)
+                c["claim: (ii) the capsule slides on P2P3 (> 1 cm) and on P3P4 (> 1 mm)"] = (
+                    e["slid_on_edges_cm"]["P2P3"] > 1 and e["slid_on_edges_cm"]["P3P4"] > 0.1)
+                c["claim: (ii) both fingers in contact during the final slide back (last 20 % of T)"] = (
+                    e["fingers_in_contact_final_slide"] == 2)
             if t.task == "disk_three":
                 c["claim: (iii) a gait emerges (every finger breaks contact at least once)"] = all(v >= 2 for v in e["gait_switches"].values())
             if t.task == "disk_three_ts":
@@ -404,6 +440,15 @@ class Results:
                   "without slip while inside its workspace, the other engaging when it leaves it) and from the second funnel "
                   "stage; (i') from a squeeze-and-lift guess. Where and how long the fingers push, and whether the handover "
                   "and the lift survive, is the optimiser's and is measured above.",
+                  "- Task (ii): the hexagon (our choice) has corner P3 6 cm right of the start, so the capsule cannot lie "
+                  "down on P2P3 without meeting wall P3P4; the guess is the gait of Sec. VI-A.2 on the suggested rotation "
+                  "(tipped onto P2P3 against P3P4, pivoted about its end in corner P3, slid back), impulses and timing free. "
+                  "With the earlier, wider hexagon and the paper's kind of guess (hand closed on the capsule, rotating with "
+                  "q_O) the optimum turned the capsule on P2P3 alone.",
+                  "- Task (iii'): 'the same problem' as (iii) with time stepping, so it keeps the pairwise two-finger "
+                  "contact inequalities (lambda_N^i + lambda_N^j >= eps h); without them the optimum flicked the disk once "
+                  "with tiny impulses and let it coast, no finger in contact and no sliding (0.0 cm/s). The guess holds "
+                  "the squeeze while the disk turns under the fingers.",
                   "- Paper mode solves each task at the fast-mode N first (whole homotopy), interpolates that solution to the "
                   "paper's N and solves the last homotopy stage there (`interpolate_guess`); the iterations and times of both "
                   "levels are summed in the table.",
@@ -445,9 +490,18 @@ def _claim_text(t: TaskResult) -> str:
         return (f"contact switches {e['gait_switches']}, min pair force {e['min_pair_force']:.2f} N, "
                 f"final rotation {e['final_rotation_deg']:.1f} deg")
     if t.task == "capsule_gripper":
-        return (f"edges used {e['edges_used']}, environment impulse {e['env_impulse_total']:.3f} N s, "
+        return (f"edges used {e['edges_used']}, environment impulse {e['env_impulse_total']:.3f} N s "
+                f"(P3P4 {e['wall_P3P4_impulse']:.3f} N s over {e['wall_P3P4_steps']} steps), corner P3 (P2P3 and P3P4 "
+                f"together) {e['corner_P3_s']:.2f} s, moved {e['max_x_towards_P3_cm']:.1f} cm towards P3, rotation with one "
+                f"finger on the environment {e['rotation_one_finger_on_env_deg']:.0f} of {e['rotation_total_deg']:.0f} deg, "
+                f"slid {e['slid_on_edges_cm']['P2P3']:.1f} cm on P2P3 / {e['slid_on_edges_cm']['P3P4']:.1f} cm on P3P4, "
+                f"{e['fingers_in_contact_final_slide']} finger(s) in contact in the final slide, "
                 f"final rotation {e['final_rotation_deg']:.1f} deg")
     if t.task == "disk_three_ts":
         ms = max(e["max_slip_in_contact"].values())
-        return f"max finger slip in contact {ms * 100:.1f} cm/s, slid {sum(e['slid_distance'].values()) * 100:.1f} cm in total"
+        per = ", ".join(f"{k} {v * 100:.1f}" for k, v in e["slid_distance"].items())
+        fr = ", ".join(f"{k} {v:.0%}" for k, v in e["contact_fraction"].items())
+        return (f"max finger slip in contact {ms * 100:.1f} cm/s, slid {sum(e['slid_distance'].values()) * 100:.1f} cm in "
+                f"total ({per} cm) against a 2 pi R = {2 * np.pi * tk.GEOMETRY['disk_three']['disk']['radius'] * 100:.1f} cm "
+                f"turn of the rim; in contact {fr} of T")
     return ""

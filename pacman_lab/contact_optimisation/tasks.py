@@ -48,11 +48,14 @@ GEOMETRY: dict = {
         "f_max": 30.0,  # N contact force bound
         "weights": {"x_ref": 2.0e2, "f": 1e-2, "df": 1e-1, "a": 1e-2, "e1_force": 0.0},
     },
-    # --- task (ii): hexagon P1..P6 listed counter-clockwise, floor P2P3, wall P3P4
+    # --- task (ii): convex hexagon P1..P6 listed counter-clockwise, floor P2P3, wall P3P4. Corner P3 is
+    # 6 cm right of the start (3 cm of free floor beside the standing capsule, which is 12 cm long):
+    # the capsule cannot lie down on P2P3 where it stands without meeting P3P4, as in Fig. 5's scene
+    # ("lays on P2P3 after hitting P3P4", Sec. VI-A.2)
     "capsule_gripper": {
         "capsule": {"half_length": 0.04, "radius": 0.02, "mass": 0.1},
-        "polygon": {"P1": (-0.20, 0.12), "P2": (-0.12, 0.0), "P3": (0.12, 0.0), "P4": (0.20, 0.12),
-                    "P5": (0.12, 0.30), "P6": (-0.12, 0.30)},
+        "polygon": {"P1": (-0.18, 0.12), "P2": (-0.10, 0.0), "P3": (0.06, 0.0), "P4": (0.10, 0.14),
+                    "P5": (0.06, 0.30), "P6": (-0.12, 0.30)},
         "tip_radius": 0.008,
         "object_start": (0.0, 0.06, np.pi / 2),  # standing on P2P3 (gap 0)
         "object_final": (0.0, 0.06, -np.pi / 2),
@@ -371,8 +374,14 @@ def _three_finger_home(G, pp):
 # ============================================================================ time-stepping tasks
 def _ts_problem(name: str, model: TimeSteppingModel, N: int, T: float, mu: float, q0, v0, q_ref: np.ndarray,
                 ref_w: np.ndarray, weights: dict, q_lb, q_ub, vh_max, ah_max, terminal: dict[int, float],
-                lam_ref: float, meta: dict) -> MultiStageProblem:
+                lam_ref: float, meta: dict, pairs: list[tuple[int, int]] = (), eps_pair: float = 0.0,
+                guess_q: np.ndarray | None = None, guess_lam_n: np.ndarray | None = None) -> MultiStageProblem:
     """NLP (13) for the time-stepping model: w_k = [lambda_N, lambda_T, gamma, q_k+1, v_k+1] (eq. 8-9).
+
+    ``pairs``: the two-finger contact inequalities of Sec. IV-A in impulse form,
+    lambda_N^i + lambda_N^j >= eps_pair h. ``guess_q`` (nq, N): configuration guess (velocities by
+    differences); ``guess_lam_n`` (c, N): normal-impulse guess. Without them the guess is q_0 with
+    the suggested q_O components and small uniform impulses.
 
     Complementarity (9a-c) is relaxed a la Scholtes: a >= 0, b >= 0, (a/a_s)(b/b_s) <= eps, with eps a
     homotopy parameter driven to 1e-3; the products are also penalised in the cost (weight rho).
@@ -388,16 +397,17 @@ def _ts_problem(name: str, model: TimeSteppingModel, N: int, T: float, mu: float
         d = layout.split(w)
         dp = layout.split(wp)
         qk, vk = dp["q"], dp["v"]
-        eq8, pairs = model.step_residuals(qk, vk, d["q"], d["v"], d["lam_n"], d["lam_t"], d["gam"], h, mu_p)
+        eq8, cpairs = model.step_residuals(qk, vk, d["q"], d["v"], d["lam_n"], d["lam_t"], d["gam"], h, mu_p)
         scale = {"9a": (lam_ref, L_ref), "9b": (lam_ref, v_ref), "9c": (v_ref, lam_ref)}
         bs, prods = [], []
-        for kind, a, b in pairs:
+        for kind, a, b in cpairs:
             sa, sb = scale[kind]
             bs.append(b / sb)
             prods.append((a / sa) * (b / sb))
         bs, prods = ca.vertcat(*bs), ca.vertcat(*prods)
         dv_h = (d["v"][3:] - vk[3:]) / h
-        g = ca.vertcat(eq8, bs, prods - eps, dv_h, model.tip_env_gaps(d["q"]))
+        pair_rows = [(d["lam_n"][i] + d["lam_n"][j] - eps_pair * h) / lam_ref for i, j in pairs]
+        g = ca.vertcat(eq8, bs, prods - eps, dv_h, model.tip_env_gaps(d["q"]), *pair_rows)
         lam_f = ca.vertcat(d["lam_n"][:nt], d["lam_t"][: 2 * nt]) / lam_ref
         lam_e = ca.vertcat(d["lam_n"][nt:], d["lam_t"][2 * nt :]) / lam_ref
         l = weights["lam_fingers"] * ca.sumsqr(lam_f) + weights["lam_env"] * ca.sumsqr(lam_e)
@@ -409,24 +419,34 @@ def _ts_problem(name: str, model: TimeSteppingModel, N: int, T: float, mu: float
     npair = 4 * c
     n_tipenv = nt * len(model.edges)
     nh = model.hand.nq
-    lbg = np.r_[np.zeros(nq + 3), np.zeros(npair), np.full(npair, -np.inf), -np.asarray(ah_max), np.zeros(n_tipenv)]
-    ubg = np.r_[np.zeros(nq + 3), np.full(npair, np.inf), np.zeros(npair), np.asarray(ah_max), np.full(n_tipenv, np.inf)]
+    npr = len(pairs)
+    lbg = np.r_[np.zeros(nq + 3), np.zeros(npair), np.full(npair, -np.inf), -np.asarray(ah_max), np.zeros(n_tipenv), np.zeros(npr)]
+    ubg = np.r_[np.zeros(nq + 3), np.full(npair, np.inf), np.zeros(npair), np.asarray(ah_max), np.full(n_tipenv, np.inf),
+                np.full(npr, np.inf)]
     qs = np.r_[0.05, 0.05, 1.0, np.full(nh, 0.05)]
     vs = np.r_[0.1, 0.1, 1.0, np.full(nh, 0.1)]
     w_scale = np.r_[np.full(c, lam_ref), np.full(2 * c, lam_ref), np.full(c, v_ref), qs, vs]
-    g_scale = np.r_[qs * h * 10, np.full(3, lam_ref), np.ones(npair), np.ones(npair), np.asarray(ah_max), np.full(n_tipenv, 0.05)]
+    g_scale = np.r_[qs * h * 10, np.full(3, lam_ref), np.ones(npair), np.ones(npair), np.asarray(ah_max), np.full(n_tipenv, 0.05),
+                    np.ones(npr)]
     big = 10.0
     lbw = np.tile(np.r_[np.zeros(4 * c), q_lb, -big, -big, -big, -np.asarray(vh_max)][:, None], (1, N))
     ubw = np.tile(np.r_[np.full(4 * c, 50 * lam_ref), q_ub, big, big, big, np.asarray(vh_max)][:, None], (1, N))
     for i, v in terminal.items():
         lbw[4 * c + i, -1] = ubw[4 * c + i, -1] = v
     guess = np.zeros((layout.size, N))
+    if guess_q is not None:
+        Qg = np.c_[np.asarray(q0, float), np.asarray(guess_q, float)]
+        Vg = np.diff(Qg, axis=1) / h  # backward Euler, eq. 8a
+        Vg[3:] = np.clip(Vg[3:], -np.asarray(vh_max)[:, None], np.asarray(vh_max)[:, None])
     for k in range(N):
-        qg = np.array(q0, float).copy()
-        qg[0:3] = np.where(ref_w > 0, q_ref[:, k], qg[0:3])
-        if "hand_guess" in meta:
-            qg[3:] = meta["hand_guess"][k]
-        guess[:, k] = np.r_[np.full(c, 0.1 * lam_ref), np.full(2 * c, 0.1 * lam_ref), np.full(c, 0.1 * v_ref), qg, v0]
+        if guess_q is not None:
+            qg, vg = Qg[:, k + 1], Vg[:, k]
+        else:
+            qg = np.array(q0, float).copy()
+            qg[0:3] = np.where(ref_w > 0, q_ref[:, k], qg[0:3])
+            vg = v0
+        ln = np.full(c, 0.1 * lam_ref) if guess_lam_n is None else guess_lam_n[:, k]
+        guess[:, k] = np.r_[ln, np.full(2 * c, 0.1 * lam_ref), np.full(c, 0.1 * v_ref), qg, vg]
     w_init = np.r_[np.zeros(4 * c), q0, v0]
     return MultiStageProblem(
         name=name, N=N, h=h, layout=layout, nx=2 * nq, stage=stage, lbg=lbg, ubg=ubg, lbw=lbw, ubw=ubw,
@@ -459,11 +479,58 @@ def build_capsule_gripper(N: int) -> tuple[TimeSteppingModel, MultiStageProblem]
     terminal = {i: v for i, v in enumerate(G["object_final"])}
     terminal.update({model.nq + i: 0.0 for i in range(3)})
     lam_ref = cap.mass * G0 * spec.T / N
-    # rough guess of the hand: jaws closed on the capsule's sides, rotating with the suggested q_O
-    hand_guess = np.c_[qref[0], qref[1], qref[2] + np.pi / 2, np.full(N, 2 * (cap.radius + G["tip_radius"]))]
+    q_g, lam_g = _capsule_guess(G, cap, model, t, qref[2], lam_ref)
     prob = _ts_problem(spec.key, model, N, spec.T, G["mu"], q0, v0, qref, ref_w, G["weights"], q_lb, q_ub,
-                       G["hand_v_max"], G["hand_a_max"], terminal, lam_ref, {"spec": spec, "q0": q0, "hand_guess": hand_guess})
+                       G["hand_v_max"], G["hand_a_max"], terminal, lam_ref, {"spec": spec, "q0": q0},
+                       guess_q=q_g, guess_lam_n=lam_g)
     return model, prob
+
+
+def _capsule_guess(G: dict, cap: Capsule, model: TimeSteppingModel, t: np.ndarray, th: np.ndarray,
+                   lam_ref: float) -> tuple[np.ndarray, np.ndarray]:
+    """Configuration and normal-impulse guess (nq, N), (c, N) for task (ii), on the suggested q_O(t).
+
+    The gait the text describes (Sec. VI-A.2, Fig. 6), kinematically: the capsule is lifted and
+    moved right so that, tipped clockwise about its lower end, it lays on P2P3 with its upper end
+    against P3P4 (q_O = 0); then, that end held in corner P3, it is pivoted about it to q_O = -pi/2
+    (sliding on P2P3 and P3P4); finally it is slid back on P2P3 to the start position. The gripper's
+    jaws are closed on the capsule's sides. Impulses: the weight on P2P3, a share on P3P4 while
+    pivoting, the jaws' squeeze. The optimiser keeps all timing and impulses free.
+    """
+    L, r, rt = cap.half_length, cap.radius, G["tip_radius"]
+    P = G["polygon"]
+    p3, p4 = np.asarray(P["P3"], float), np.asarray(P["P4"], float)
+    u = (p4 - p3) / np.linalg.norm(p4 - p3)
+    nw = np.array([-u[1], u[0]])
+    y_e = P["P2"][1] + r
+    # end centre touching both the floor P2P3 (height y_e) and the wall P3P4 (distance r)
+    x_e = p3[0] + (r - (y_e - p3[1]) * nw[1]) / nw[0]
+    E = np.array([x_e, y_e])
+    B = E - 2 * L * np.array([1.0, 0.0])  # lower end while tipping (flat: the other end at E)
+    x0 = np.asarray(G["object_start"][:2], float)
+    T = t[-1]
+    a = np.c_[np.cos(th), np.sin(th)]
+    c = np.zeros((t.size, 2))
+    t_move, t_back = 0.2 * T, 0.85 * T
+    for k, tk in enumerate(t):
+        if th[k] >= 0:  # lift, move right, tip about the lower end
+            s = smoothstep(tk / t_move)
+            b = (x0 - L * np.array([0.0, 1.0])) + s * (B - (x0 - L * np.array([0.0, 1.0])))
+            b = b + np.array([0.0, 0.01 * np.sin(np.pi * min(tk / t_move, 1.0))])
+            c[k] = b + L * a[k]
+        else:  # pivot about the end in corner P3
+            c[k] = E - L * a[k]
+        if tk > t_back:  # slide back on P2P3, slightly lifted
+            s = smoothstep((tk - t_back) / (T - t_back))
+            c[k] = (1 - s) * c[k] + s * x0 + np.array([0.0, 0.005 * np.sin(np.pi * s)])
+    w = 2 * (r + rt)
+    q = np.r_[c.T, th[None], c.T, (th + np.pi / 2)[None], np.full((1, t.size), w)]
+    names = model.contact_names()
+    lam = np.zeros((model.n_contacts, t.size))
+    lam[names.index("H0")] = lam[names.index("H1")] = 0.5 * lam_ref
+    lam[names.index("P2P3")] = lam_ref
+    lam[names.index("P3P4"), th < 0] = 0.5 * lam_ref
+    return q, lam
 
 
 def build_disk_three_ts(N: int) -> tuple[TimeSteppingModel, MultiStageProblem]:
@@ -485,8 +552,17 @@ def build_disk_three_ts(N: int) -> tuple[TimeSteppingModel, MultiStageProblem]:
     terminal = {2: 2 * np.pi, model.nq: 0.0, model.nq + 1: 0.0, model.nq + 2: 0.0}
     lam_ref = 1.0 * spec.T / N  # 1 N impulse scale
     w = {"q_ref": G["weights"]["th_ref"], "lam_fingers": 1e-1, "lam_env": 0.0, "v_hand": 1e-3, "dv_hand": 1e-3}
+    # "the same problem" (Sec. VI-B): also the pairwise two-finger contact inequalities of Sec. IV-A
+    # (else the optimum flicks the disk once with tiny impulses and lets it coast, no finger in
+    # contact); guess: the fingers hold the initial squeeze at home while the disk turns on the
+    # suggested rotation under them (i.e. sliding at every finger), forces and timing left free
+    pairs = [(0, 1), (1, 2), (2, 0)]
+    lam_g = np.full((3, N), G["grasp_force"] * spec.T / N)
+    q_g = np.repeat(q0[:, None], N, axis=1)
+    q_g[2] = qref[2]
     prob = _ts_problem(spec.key, model, N, spec.T, 1.5, q0, v0, qref, ref_w, w, q_lb, q_ub,
-                       np.full(6, G["v_max"]), np.full(6, G["a_max"]), terminal, lam_ref, {"spec": spec, "q0": q0})
+                       np.full(6, G["v_max"]), np.full(6, G["a_max"]), terminal, lam_ref, {"spec": spec, "q0": q0},
+                       pairs=pairs, eps_pair=G["eps_pair"], guess_q=q_g, guess_lam_n=lam_g)
     return model, prob
 
 
