@@ -371,3 +371,26 @@ def test_fast_params_only_shrink_counts():
                       "partial_candidates", "crosscheck_rejected"}
     assert paper.n_candidates == 200 and paper.n_boxes == 5 and paper.hand_offset == 0.005
     assert paper.physics == fast.physics
+
+
+def test_mount_box_encloses_the_mount_collision_shapes():
+    """The 7th box (``mount=True``) contains every corner of the mount link's URDF collision
+    boxes, placed by Pinocchio FK with the palm frame as reference; without it the mount is
+    outside the 6 boxes (the interpenetration measured on the paper-scale run)."""
+    from pacman_lab.softhand_grasping.trial import HAND, _pin_hand, hand_boxes
+
+    model, boxes = _pin_hand()
+    world = hand_boxes(np.eye(4), np.zeros(len(HAND.joint_names)))
+    mount = [W for (link, _T, _h), W in zip(boxes, world) if link.endswith("mount_link")]
+    palm = [W for (link, _T, _h), W in zip(boxes, world) if link.endswith("palm_link")]
+    assert len(mount) == 2 and len(palm) == 1
+    # the palm box's frame is the check's palm frame (its centre offset undone)
+    T_palm = palm[0][0].copy()
+    T_palm[:3, 3] -= T_palm[:3, :3] @ np.array(HandBoxes.softhand().boxes[0].center)
+    corners = np.array([(W @ np.r_[s * h, 1.0])[:3] for W, h in mount
+                        for s in np.array(np.meshgrid([-1, 1], [-1, 1], [-1, 1])).T.reshape(-1, 3)])
+    shrink = corners + 1e-4 * (T_palm[:3, 3] - corners) / np.linalg.norm(T_palm[:3, 3] - corners, axis=1)[:, None]
+    with_mount = HandBoxes.softhand(mount=True)
+    assert with_mount.names[-1] == "mount"
+    assert with_mount.colliding_points(shrink, T_palm).all()
+    assert not HandBoxes.softhand().colliding_points(shrink, T_palm).all()

@@ -60,6 +60,7 @@ class Params:
     n_candidates: int = 200  # Sec. III-A: 5 x 40 per object; spread evenly over the boxes found
     selection: str = "outermost"  # Sec. III: outermost box first ("largest" as an option)
     hand_offset: float = 0.005  # m, Sec. III: H 5 mm outside the box along -z
+    hand_mount_box: bool = True  # collision check: the paper's 6 boxes + our hand's flange mount (collision.py)
     x_across_palm: bool = False  # hand frame: x_H along the fingers (A.1's frame) or across the palm
     alpha_max_deg: float = 90.0  # deg, scan limit of alpha_t (our choice)
     n_scan: int = 20  # scan steps for the collision-free ranges of x_t and alpha_t
@@ -175,10 +176,15 @@ def plan_object(points: np.ndarray, params: Params, rng: np.random.Generator, n_
                           min_points=min_pts, criterion=params.split_criterion)
     cands = poses.generate_candidates(
         points, tree, rng, n_boxes=params.n_boxes, n_candidates=n_candidates, selection=params.selection,
-        hand=HandBoxes.softhand(), offset=params.hand_offset, alpha_max=math.radians(params.alpha_max_deg),
+        hand=_hand(params), offset=params.hand_offset, alpha_max=math.radians(params.alpha_max_deg),
         n_scan=params.n_scan, max_draws=params.max_draws_per_box,
         H_in_palm=poses.H_IN_PALM_ACROSS if params.x_across_palm else poses.H_IN_PALM)
     return tree, cands
+
+
+def _hand(params: Params) -> HandBoxes:
+    """The hand model of the collision check (A.2 Sec. III-A, plus the mount when asked)."""
+    return HandBoxes.softhand(mount=params.hand_mount_box)
 
 
 def _rejected_poses(points, cand: poses.BoxCandidates, rng, n: int, hand: HandBoxes,
@@ -204,7 +210,7 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> "Resu
 
     ph = params.physics
     ph_t0 = replace(ph, phase1=ph.dt, phase2=ph.dt)  # t = 0 contact check only
-    hand = HandBoxes.softhand()
+    hand = _hand(params)
     info: dict[str, dict] = {}
     inputs, t0_inputs = [], []
     clouds: dict[str, np.ndarray] = {}

@@ -11,6 +11,13 @@ that ``pacman_lab.robots.softhand`` also uses: palm box 36.5 x 91.1 x 84.8 mm ce
 (the finger width) and 25 mm thick (the knuckle, the thickest segment, so the box envelops
 every segment), as long as knuckle + phalanges + fingertip + pad sphere (113 mm for the long
 fingers, 96.5 mm for the thumb).
+
+Beyond the paper's 6 boxes, ``HandBoxes.softhand(mount=True)`` adds a 7th box around the mount
+that our hand carries between the LWR flange and the palm (coupler, clamp and base, MODEL-FACTS;
+``pacman_lab.robots.softhand``). The mount is 66 mm thick against the palm's 36.5 mm, so it
+stands ~15 mm proud of the palm surface: with the 6 boxes alone, 504 of 1000 MVBB candidates
+judged free started interpenetrating in SAPIEN, nearly all through the mount link (measured on
+the paper-scale run, second session).
 """
 from __future__ import annotations
 
@@ -35,6 +42,11 @@ FINGER_THICKNESS = 0.025  # m, the knuckle (phalanges 18.5, tip 19)
 # knuckle-to-inner 17 mm (thumb 22.5), SR pairs 13 + 9 mm, tip 32 mm, pad sphere r 7 mm
 LONG_FINGER_LENGTH = 0.017 + 2 * (0.013 + 0.009) + 0.013 + 0.032 + 0.007  # 0.113 m
 THUMB_LENGTH = 0.0225 + (0.013 + 0.009) + 0.013 + 0.032 + 0.007  # 0.0965 m
+# The mount's collision shapes (coupler r 33 mm h 23 mm; clamp 66 x 72.5 x 25.6 mm; base
+# 66 x 66 x 62 mm) span x +-33, y +-36.25, z 0..99 mm in the flange frame; the palm frame sits at
+# (2, 6.95, 90.5) mm in it (right hand): one box around all three, in the palm frame.
+MOUNT_BOX_EXTENTS = (0.066, 0.0725, 0.099)  # m
+MOUNT_BOX_CENTRE = (-0.002, -0.00695, 0.0495 - 0.0905)  # m
 
 
 def rpy_matrix(r: float, p: float, y: float) -> np.ndarray:
@@ -53,8 +65,10 @@ class HandBoxes:
     boxes: tuple[OrientedBox, ...]
 
     @classmethod
-    def softhand(cls, finger_thickness: float = FINGER_THICKNESS, margin: float = 0.0) -> "HandBoxes":
-        """The open right SoftHand; ``margin`` [m] inflates every box on each side."""
+    def softhand(cls, finger_thickness: float = FINGER_THICKNESS, margin: float = 0.0,
+                 mount: bool = False) -> "HandBoxes":
+        """The open right SoftHand; ``margin`` [m] inflates every box on each side; ``mount``
+        adds a 7th box around the flange mount (see the module docstring)."""
         names, boxes = ["palm"], [OrientedBox(np.array(PALM_BOX_CENTRE), np.eye(3),
                                               np.array(PALM_BOX_EXTENTS) + 2 * margin)]
         for f, (xyz, rpy) in _ABD.items():
@@ -63,6 +77,9 @@ class HandBoxes:
             c = np.array(xyz) + R[:, 0] * length / 2
             boxes.append(OrientedBox(c, R, np.array([length, FINGER_WIDTH, finger_thickness]) + 2 * margin))
             names.append(f)
+        if mount:
+            names.append("mount")
+            boxes.append(OrientedBox(np.array(MOUNT_BOX_CENTRE), np.eye(3), np.array(MOUNT_BOX_EXTENTS) + 2 * margin))
         return cls(tuple(names), tuple(boxes))
 
     def in_frame(self, T: np.ndarray) -> list[OrientedBox]:
