@@ -213,3 +213,18 @@ def test_finger_conditioning_knobs():
     assert all(j.get_armature()[0] == pytest.approx(1e-6) for j in art.get_active_joints())
     with pytest.raises(ValueError, match="PhysicsParams.finger_mass_scale must be positive, got 0.0"):
         masses(PhysicsParams(finger_mass_scale=0.0))
+
+
+def test_fidelity_summary_reads_the_benchmark(monkeypatch, tmp_path):
+    from pacman_lab.core import paths
+    from pacman_lab.softhand_grasping import fidelity_summary
+
+    monkeypatch.setattr(paths, "REPO_ROOT", tmp_path)
+    assert fidelity_summary() is None
+    rows = {"reference dt 1/1000, 30 it": {"stable": 11, "postures": 24, "agreement_with_reference": 1.0},
+            "chosen dt 1/500, 20 it": {"stable": 5, "postures": 24, "agreement_with_reference": 0.75}}
+    f = tmp_path / "benchmarks" / "results" / "softhand_fidelity.json"
+    f.parent.mkdir(parents=True)
+    f.write_text(json.dumps({"settings": list(rows), "objects": {"cup": {"rows": rows}}}))
+    s = fidelity_summary()
+    assert "cup: 11/24 stable with dt 1/1000, 30 it, 5/24 with our dt 1/500, 20 it (outcome agreement 75 %)" in s

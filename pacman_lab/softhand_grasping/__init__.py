@@ -464,6 +464,9 @@ class Results:
             "parts or procedural stand-ins (not the paper's CAD meshes), friction is 1.0 rather than ADAMS' tuned contact, "
             "and the torque curve is ours (linear ramp to "
             f"{self.params.physics.eta_max:g} Nm in {self.params.physics.ramp:g} s); the paper does not publish its curve.")
+        fid = fidelity_summary()
+        if fid:
+            lines.append(f"- **Solver sensitivity** (`benchmarks/bench_softhand_fidelity.py`). {fid}")
         if tm["sim_to_wall"]:
             lines.append(f"- **Speed.** {tm['full_trials']} full trials ran at {tm['sim_to_wall']:.1f}x real time per "
                          f"worker; {100 * tm['physx_share']:.0f} % of the wall time was spent in PhysX stepping.")
@@ -471,6 +474,29 @@ class Results:
             lines.append(f"- Fast mode: {self.params.n_points} points x {self.params.n_rot} rotations on "
                          f"{', '.join(self.params.objects)} only; the counts are not comparable with the paper's.")
         return "\n".join(lines)
+
+
+def fidelity_summary() -> str | None:
+    """One sentence from ``benchmarks/results/softhand_fidelity.json`` (stable counts of the
+    same postures under the reference and the chosen solver settings), or None without it."""
+    import json
+
+    from pacman_lab.core.paths import REPO_ROOT
+
+    path = REPO_ROOT / "benchmarks" / "results" / "softhand_fidelity.json"
+    if not path.is_file():
+        return None
+    data = json.loads(path.read_text())
+    ref, chosen = data["settings"][0], data["settings"][1]
+    parts = []
+    for obj, d in data["objects"].items():
+        r, c = d["rows"][ref], d["rows"][chosen]
+        parts.append(f"{obj}: {r['stable']}/{r['postures']} stable with {ref.split(' ', 1)[1]}, "
+                     f"{c['stable']}/{c['postures']} with our {chosen.split(' ', 1)[1]} "
+                     f"(outcome agreement {100 * c['agreement_with_reference']:.0f} %)")
+    return ("The same postures under a finer PhysX step keep more grasps: " + "; ".join(parts)
+            + ". The grip the drives put through the contacts is not converged at our step, so our stable "
+              "shares likely underestimate this model's, most on heavy objects; the 10x settings lose more.")
 
 
 def _pct(x) -> str:

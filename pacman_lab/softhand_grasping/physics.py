@@ -30,10 +30,10 @@ class PhysicsParams:
       at 1/500-20, 90 N at 1/250-30 and 11 N at 1/250-10, with the same drive torques and a
       steady state (std < 1 N): the drive torque of the 2.5-10 g links does not reach a
       0.3-1 kg object within few iterations. Fewer iterations therefore mean a weaker
-      grip and lost grasps, worst on the heavy pot (stable, of the same 32 postures: 6 at
-      1/1000-30, 2 at 1/500-20, 4 at 1/250-10 with fingers x4; cup, 48 postures: 19 at
-      1/500-20, 21 at 1/250-10 x4, 27 at 1/1000-30 x4). The 10x settings (1/250-10: 11x,
-      1/200-8: 14x per core) change the physics, so we stay at 1/500-20 (3-4x per core)
+      grip and lost grasps, worst on the heavy pot (benchmarks/results/softhand_fidelity.json,
+      24 postures each, stable at 1/1000-30 / 1/500-20 / 1/250-10 / 1/250-10 with fingers x4:
+      cup 11 / 5 / 0 / 7, pot 5 / 0 / 0 / 2). The 10x settings (1/250-10: 11-12x per core)
+      change the physics more than ours does, so we stay at 1/500-20 (3.7-4.3x per core)
       and report the issue's 10x target as not met (benchmarks/results/).
       Explored and rejected: fixed tendons for the twin joints (NaN at stiffness >= 5
       without damping; 1.6 rad residual under load with it), joint armature 1e-6..1e-4
@@ -65,8 +65,8 @@ class PhysicsParams:
         masses (2.5-10 g) and no joint armature is added. Both are knobs of the fidelity
         study (benchmarks/bench_softhand_fidelity.py): with the hand fixed and gravity off
         they change no quasi-static equilibrium, only how well PhysX conditions the light
-        links, yet they change outcomes even at dt 1/1000 (pot: 6/32 stable at scale 1,
-        14/32 at scale 4), so they are not a free speed-up and stay at the model's values;
+        links, yet they change outcomes even at dt 1/1000 (pot: 5/24 stable at scale 1,
+        11/24 at scale 4), so they are not a free speed-up and stay at the model's values;
       hand_gravity = False: the hand is carried by a robot; its 5-10 g links would bend the
         fingers by < 1 % of their range under E = 1 Nm/rad (and would bias the q* check).
     Contact
