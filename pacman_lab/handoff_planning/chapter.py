@@ -278,10 +278,17 @@ class Results:
             "put-downs and retreats are straight palm lines on one IK branch, found during the conversion, and a "
             "holding hand is placed through the database's measured in-hand pose; a hand that takes the can from "
             "the table shifts its approach onto the observed can, and a put-down goes on down until the can touches "
-            "the table. What still moves the can: the release, where SoftHand fingers stay curled after the synergy "
-            "is off (exp1: the left index finger at 0.7 rad, hooked round the rim; exp2: the right thumb pressed on "
-            "the table) and drag or flick the can on the retreat; and the left side grasp of the lying can (a grasp "
-            "the A.1 trial rated 0.05: it drifted 3-6 cm there too), which lets it slip on the lift.")
+            "the table; before it goes down it is shifted by the can's observed offset in the hand (up to 2 cm off the "
+            "database's in-hand pose), so that the can lands on the target. What still moves the can: the release "
+            "on the table. The index and little fingers, free in the grasp, swing into the can's side as the synergy "
+            "goes down (their abduction returns while they are still curled) and pinch it with 7-8 N, and friction "
+            "keeps them curled, so the retreat drags or lifts the can (traced, exp1; exp2: the right thumb pressed on "
+            "the table). A short opening ramp and a small shake of the palm in its plane, the can pressed onto the "
+            "table, help in our runs, and a retreat that sees the can come up with the hand goes back down, shakes "
+            "and tries again (without it the pinched can was lifted and flung); still the release is chaotic: a few "
+            "mm of change moves the can by one to a few cm. "
+            "And the left side grasp of the lying can (a grasp the A.1 trial rated 0.05: it drifted 3-6 cm there "
+            "too) pushes the can 3 cm as it closes and lets it slip on the lift.")
         return "\n\n".join(lines)
 
 

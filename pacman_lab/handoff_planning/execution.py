@@ -403,11 +403,23 @@ class ExecParams:
     joint_speed: float = 0.8  # rad/s, arm joint speed along a path
     joint_accel: float = 0.4  # rad/s^2, arm joint acceleration (trapezoidal profile, ``time_scale``)
     close_time: float = 1.5  # s of synergy ramp for a closure
-    open_time: float = 1.5  # s of synergy ramp down for an opening
+    # s of synergy ramp down for an opening. The release on the table is chaotic (the index and
+    # little fingers swing into the can, see ``release_shake``): exp1's final error was 12.7 /
+    # 3.7 / 12.5 / 42.5 cm at 0.02 / 0.3 / 0.6 / 1.5 s (fixed seed, measured); 0.3 s is the best seen
+    open_time: float = 0.3
     open_wait_max: float = 2.0  # s an opening may wait for the fingers to be open (``open_tol``)
     open_tol: float = 0.15  # rad, every finger joint below this: the hand is open
     place_search: float = 0.02  # m a put-down may go on below the planned pose until the object touches the table
     place_step: float = 0.002  # m per step of that search
+    place_correct_max: float = 0.04  # m: a put-down's descent is shifted by the can's observed in-hand offset up to this
+    # m the palm rises before a put-down's opening; off: it made exp1 worse (final 18 / 9 cm at
+    # 5 / 12 mm, against 42.5 cm without, measured), the grip lifts the can and the fingers re-grip it
+    release_lift: float = 0.0
+    retreat_speed: float = 0.8  # rad/s joint speed of a retreat (0.1 did not help: 18.9 cm, measured)
+    release_shake: float = 0.01  # m amplitude of the palm's shake after a put-down's opening (fingers still curled)
+    release_press: float = 0.003  # m the palm goes down onto the can during that shake
+    release_guard: float = 0.01  # m: a put-down's retreat stops when the can rises this much with the hand ...
+    release_retries: int = 2  # ... goes back down, shakes and tries again this many times
     regrasp_tol: float = 0.003  # m: an approach is shifted onto the observed object beyond this offset
     regrasp_max: float = 0.05  # m: ... and up to this one (beyond: the monitor's business)
     settle_time: float = 0.3  # s after each segment
@@ -580,32 +592,92 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
         print("after settle", obj.get_pose().p, "start", script.T_start[:3, 3])
     events = []
     lowered_by: dict[int, float] = {}  # put-downs continued below the plan (segment -> m)
-    shifted: dict[int, float] = {}  # approaches moved onto the observed object (segment -> m)
+    shifted: dict[int, float] = {}  # approaches and put-downs moved onto the observed object (segment -> m)
+    released_retries: dict[int, int] = {}  # guarded retreats that had to go back down (segment -> times)
     last_cmd: dict = {}  # arm -> last commanded joint targets
     seg_log = []
     done = 0
+
+    def idx_key(arm):
+        return robot.arm_index[arm].tobytes()
+
+    def run_arm(arm, path, speed=None, stop=None):
+        """Drive ``arm`` along ``path``; False if ``stop()`` became true on the way (stopped there)."""
+        idx = robot.arm_index[arm]
+        # start from the configuration last commanded to this arm (a path corrected
+        # against the observed object ends off the plan): no step in the targets
+        if idx.tobytes() in last_cmd and np.max(np.abs(last_cmd[idx.tobytes()] - path[0][idx])) > 1e-6:
+            p0 = path[0].copy()
+            p0[idx] = last_cmd[idx.tobytes()]
+            path = np.vstack([densify(np.array([p0, path[0]]), 0.02)[:-1], path])
+        last_cmd[idx.tobytes()] = np.asarray(path[-1], float)[idx].copy()
+        for qt, vel in time_scale(path, params.joint_speed if speed is None else speed, params.joint_accel, params.dt):
+            for i in idx:  # position target + feed-forward velocity: no lag from the damping
+                joints[i].set_drive_target(float(qt[i]))
+                joints[i].set_drive_velocity_target(float(vel[i]))
+            step()
+            if debug and nstep % 50 == 0:
+                qn = np.asarray(art.get_qpos(), float)
+                print(nstep, "obj", np.round(obj.get_pose().p, 3), "arm err", np.round(np.max(np.abs(qn[idx] - qt[idx])), 3),
+                      "hand q max", np.round(np.max(np.abs(qn[hands[arm].index])), 2),
+                      "touching", sorted({c.a for c in contacts_between(scene, None, "cylinder")}))
+            if stop is not None and stop():
+                for i in idx:
+                    joints[i].set_drive_velocity_target(0.0)
+                last_cmd[idx.tobytes()] = np.asarray(qt, float)[idx].copy()
+                return False
+        return True
+
+    def shake(arm, base):
+        """The palm shaken in its own plane, pressed ``release_press`` onto the can (see the open)."""
+        q_a = base.copy()
+        q_a[robot.arm_index[arm]] = last_cmd[idx_key(arm)]
+        T0 = robot.kin.frame_pose(q_a, robot.palm_frame(arm))
+        T0[2, 3] -= params.release_press
+        for off in [np.zeros(3)] + [sg * params.release_shake * T0[:3, ax] for ax in (0, 1) for sg in (1, -1)] + [np.zeros(3)]:
+            T_s = T0.copy()
+            T_s[:3, 3] += off
+            q_now = base.copy()
+            q_now[robot.arm_index[arm]] = last_cmd[idx_key(arm)]
+            mv = robot.straight_line(arm, q_now, T_s, None, n=2)
+            if mv is None:
+                break
+            run_arm(arm, mv, params.retreat_speed)
+            step(int(0.1 / params.dt))
+        for i in robot.arm_index[arm]:
+            joints[i].set_drive_velocity_target(0.0)
+
     for k, seg in enumerate(script.segments):
         if seg.path is not None:
             idx = robot.arm_index[seg.arm]
 
+            put_down = (seg.kind == "retreat" and k >= 2 and script.segments[k - 1].kind == "open"
+                        and script.segments[k - 2].kind == "descend" and script.segments[k - 1].arm == seg.arm)
+
             def run_path(path):
-                # start from the configuration last commanded to this arm (a path corrected
-                # against the observed object ends off the plan): no step in the targets
-                if idx.tobytes() in last_cmd and np.max(np.abs(last_cmd[idx.tobytes()] - path[0][idx])) > 1e-6:
-                    p0 = path[0].copy()
-                    p0[idx] = last_cmd[idx.tobytes()]
-                    path = np.vstack([densify(np.array([p0, path[0]]), 0.02)[:-1], path])
-                last_cmd[idx.tobytes()] = np.asarray(path[-1], float)[idx].copy()
-                for qt, vel in time_scale(path, params.joint_speed, params.joint_accel, params.dt):
-                    for i in idx:  # position target + feed-forward velocity: no lag from the damping
-                        joints[i].set_drive_target(float(qt[i]))
-                        joints[i].set_drive_velocity_target(float(vel[i]))
-                    step()
-                    if debug and nstep % 50 == 0:
-                        qn = np.asarray(art.get_qpos(), float)
-                        print(nstep, "obj", np.round(obj.get_pose().p, 3), "arm err", np.round(np.max(np.abs(qn[idx] - qt[idx])), 3),
-                              "hand q max", np.round(np.max(np.abs(qn[hands[seg.arm].index])), 2),
-                              "touching", sorted({c.a for c in contacts_between(scene, None, "cylinder")}))
+                if not (put_down and params.release_guard > 0):
+                    run_arm(seg.arm, path, params.retreat_speed if seg.kind == "retreat" else None)
+                    return
+                # the first retreat after a put-down is guarded: if the can comes up with the hand
+                # (still pinched by curled fingers, see the open) the hand goes back down, shakes
+                # and tries again; without it the can was lifted 10 cm and flung up to 4 m (measured,
+                # exp1 with a 5 mm shake: 418.9 cm final without the guard, 2.6 cm with it)
+                z0 = float(obj.get_pose().p[2])
+                q_start = path[0].copy()
+                q_start[idx] = last_cmd[idx_key(seg.arm)] if idx_key(seg.arm) in last_cmd else path[0][idx]
+                for attempt in range(params.release_retries + 1):
+                    last = attempt == params.release_retries
+                    ok = run_arm(seg.arm, path, params.retreat_speed,
+                                 None if last else (lambda: float(obj.get_pose().p[2]) > z0 + params.release_guard))
+                    if ok:
+                        return
+                    released_retries[k] = attempt + 1
+                    q_now = path[0].copy()
+                    q_now[idx] = last_cmd[idx_key(seg.arm)]
+                    run_arm(seg.arm, densify(np.array([q_now, q_start]), 0.02), params.retreat_speed)
+                    step(int(params.settle_time / params.dt))
+                    if params.release_shake > 0:
+                        shake(seg.arm, q_start)
 
             if seg.kind == "approach" and seg.T_obj_expected is not None and params.regrasp_tol > 0:
                 # grasp the object where it is: after a release or in the other hand it lies a
@@ -625,7 +697,26 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
                         path = np.vstack([shift, app])
                         shifted[k] = float(np.linalg.norm(d))
                 run_path(path)
-            elif seg.kind == "lift" and idx.tobytes() in last_cmd and \
+            elif seg.kind == "descend" and seg.holder == seg.arm and params.place_correct_max > 0:
+                # put the can down where the plan wants it, not where the in-hand offset takes it:
+                # it sits in the hand up to ~2 cm off the database's in-hand pose (measured, exp1
+                # left hand: 2.2 cm off the target after the descent). The descent is shifted
+                # horizontally by the observed offset (straight palm lines, IK).
+                d = seg.T_obj_expected[:3, 3] - np.asarray(obj.get_pose().p, float)
+                d[2] = 0.0
+                path = seg.path
+                if params.regrasp_tol < np.linalg.norm(d) < params.place_correct_max:
+                    T_a = robot.kin.frame_pose(seg.path[0], robot.palm_frame(seg.arm))
+                    T_b = robot.kin.frame_pose(seg.path[-1], robot.palm_frame(seg.arm))
+                    T_a[:3, 3] += d
+                    T_b[:3, 3] += d
+                    shift = robot.straight_line(seg.arm, seg.path[0], T_a, None, n=5)
+                    dn = robot.straight_line(seg.arm, shift[-1], T_b, None) if shift is not None else None
+                    if dn is not None:
+                        path = np.vstack([shift, dn])
+                        shifted[k] = float(np.linalg.norm(d))
+                run_path(path)
+            elif seg.kind in ("lift", "retreat") and idx.tobytes() in last_cmd and \
                     np.max(np.abs(last_cmd[idx.tobytes()] - seg.path[0][idx])) > 1e-6:
                 # after a shifted approach: lift straight up from where the hand grasped (going
                 # back to the planned grasp pose first dragged the can along the table and out)
@@ -646,6 +737,7 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
                 # the retreat (measured, exp1 left hand: 5 mm up, moved 11 cm by the retreat).
                 # Go on down in small straight steps until it touches the table.
                 q_cmd, lowered = seg.path[-1].copy(), 0.0
+                q_cmd[idx] = last_cmd[idx_key(seg.arm)]  # the end of the descent as run (maybe shifted)
                 while lowered < params.place_search - 1e-9 and not contacts_between(scene, "cylinder", "table"):
                     T_p = robot.kin.frame_pose(q_cmd, robot.palm_frame(seg.arm))
                     T_p[2, 3] -= params.place_step
@@ -659,6 +751,19 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
         else:
             drive = hands[seg.arm]
             eta0 = float(drive.eta or 0.0)
+            prev = script.segments[k - 1] if k > 0 else None
+            if (seg.kind == "open" and params.release_lift > 0 and prev is not None and prev.kind == "descend"
+                    and prev.arm == seg.arm and idx_key(seg.arm) in last_cmd):
+                # a put-down ends with the arm pressing the can onto the table (the descent goes to
+                # contact): ease the palm up a little before opening, so that the fingers are not
+                # pinned between the can and the table
+                q_a = prev.path[-1].copy()
+                q_a[robot.arm_index[seg.arm]] = last_cmd[idx_key(seg.arm)]
+                T_u = robot.kin.frame_pose(q_a, robot.palm_frame(seg.arm))
+                T_u[2, 3] += params.release_lift
+                ease = robot.straight_line(seg.arm, q_a, T_u, None, n=3)
+                if ease is not None:
+                    run_arm(seg.arm, ease)
             n = max(1, int((params.close_time if seg.kind == "close" else params.open_time) / params.dt))
             for j in range(1, n + 1):
                 drive.apply(eta0 + (seg.eta - eta0) * j / n)
@@ -675,6 +780,17 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
                     if np.max(np.abs(np.asarray(art.get_qpos(), float)[qi])) < params.open_tol:
                         break
                     step()
+                if (params.release_shake > 0 and prev is not None and prev.kind == "descend" and prev.arm == seg.arm
+                        and np.max(np.abs(np.asarray(art.get_qpos(), float)[qi])) >= params.open_tol):
+                    # fingers still curled after a put-down: the index and little fingers, free
+                    # (not touching) in the grasp, swing into the can's side as the synergy goes
+                    # down (abduction returns while they are still curled) and pinch it with 7-8 N;
+                    # friction then keeps them curled and the retreat lifts the can 10 cm (measured,
+                    # exp1 left hand, traced). With the palm pressing the can onto the table (its
+                    # friction holds the can), shake the palm in its own plane so that each stroke
+                    # unloads a fingertip. Measured, exp1: 2.4 cm final with it (open_time 0.3),
+                    # 3.7 cm without; fragile (42 cm at 15 mm amplitude, 30 cm at open_time 1.5).
+                    shake(seg.arm, prev.path[-1])
         if seg.path is not None:
             for i in robot.arm_index[seg.arm]:
                 joints[i].set_drive_velocity_target(0.0)
@@ -686,6 +802,7 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
         touch = sorted({c.a for c in contacts_between(scene, lambda n: n.endswith("_link") and "hand" in n, "cylinder")})
         seg_log.append({"segment": k, "kind": seg.kind, "arm": SIDES[seg.arm], "t": nstep * params.dt,
                         "lowered_m": lowered_by.get(k, 0.0), "approach_shifted_m": shifted.get(k, 0.0),
+                        "retreat_retries": released_retries.get(k, 0),
                         "object_xyz": T_now[:3, 3].tolist(),
                         "deviation_m": (float(np.linalg.norm(T_now[:3, 3] - seg.T_obj_expected[:3, 3]))
                                         if seg.T_obj_expected is not None else None),
