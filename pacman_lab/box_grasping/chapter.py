@@ -462,7 +462,12 @@ class Results:
             "accepted splits: children's volume < t x parent's": all(d["children_smaller"] for d in self.objects.values()),
             "every MVBB candidate is collision-free by the 6-box check": all(
                 d["candidates_free"] for d in self.objects.values()),
-            "every object got its n_candidates candidates": all(v == self.params.n_candidates for v in expected.values()),
+            # reported, not asserted: with the mount box a flat approach (the plate) can run out of
+            # collision-free draws (max_draws_per_box); the candidates table gives the counts
+            "measured: every object got its n_candidates collision-free candidates": all(
+                v == self.params.n_candidates for v in expected.values()),
+            "no object got more than n_candidates candidates": all(
+                v <= self.params.n_candidates for v in expected.values()),
             "every candidate went through the A.1 trial": all(
                 sh[o]["mvbb"]["trials"] == expected[o] for o in self.params.objects),
             "candidate variations inside the scanned ranges": all(
@@ -522,10 +527,16 @@ class Results:
                  f"{cc['free_by_6box']} candidates free by the 6-box check penetrate the object in SAPIEN by more than "
                  f"{1000 * p.physics.penetration_tol:.0f} mm (deepest {cc['max_penetration_free_mm']:.1f} mm); "
                  f"{cc['colliding_by_6box_and_sapien_penetrates']} of {cc['colliding_by_6box']} poses the 6-box check "
-                 "rejects also penetrate in SAPIEN. The differences come from the object model: the cloud samples "
-                 "the scan's surface, while SAPIEN collides with its convex parts, which fill concavities (a "
-                 "plate's dish, a handle's hole); and from the hand model (the 6 boxes envelop the open fingers "
-                 "but omit the mount behind the palm).")
+                 "rejects also penetrate in SAPIEN. "
+                 + ("The check carries a 7th box for the flange mount behind the palm (``hand_mount_box``): with "
+                    "the paper's 6 boxes alone, 504 of 1000 'free' candidates started interpenetrating, nearly all "
+                    "through the mount, which is 66 mm thick against the palm's 36.5 mm (paper-scale run). The "
+                    "rest comes from the object model: the cloud samples the scan's surface, SAPIEN collides with "
+                    "its convex parts, which bulge past it by a few mm. A flat approach such as the plate's "
+                    "then often finds no free pose within ``max_draws_per_box``, hence fewer candidates."
+                    if p.hand_mount_box else
+                    "The 6 boxes of the paper omit the flange mount behind the palm, which is thicker than the "
+                    "palm (66 vs 36.5 mm), so many 'free' candidates start with the mount in the object."))
         L.append("- **Where we differ from the paper.** Algorithm 2 compares a1 + a2 across faces; we compare it "
                  "relative to each face's own bounding area (the literal version favours the smallest face, on "
                  "which every split of a filled projection ties). The hand frame H is A.1's palm contact frame "
