@@ -64,7 +64,7 @@ class Params:
     x_across_palm: bool = False  # hand frame: x_H along the fingers (A.1's frame) or across the palm
     alpha_max_deg: float = 90.0  # deg, scan limit of alpha_t (our choice)
     n_scan: int = 20  # scan steps for the collision-free ranges of x_t and alpha_t
-    max_draws_per_box: int = 400  # draws before a box counts as unreachable
+    max_draws_per_box: int = 4000  # draws before a box counts as unreachable (plate: ~1.4 % of draws are free)
     # Fig. 2 analogue
     fig2_objects: tuple = ("cup", "pot", "kettle")
     fig2_t: tuple = (0.8, 0.9, 0.95)
