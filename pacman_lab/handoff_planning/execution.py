@@ -647,6 +647,24 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
         for i in robot.arm_index[arm]:
             joints[i].set_drive_velocity_target(0.0)
 
+    def shifted_path(seg, k: int, d, max_shift: float, n_shift: int):
+        """``seg.path`` moved by ``d`` (m, world) as straight palm lines (IK): a short shift
+        of ``n_shift`` points, then the segment's own line shifted; the plain path when the
+        offset is below ``regrasp_tol``, above ``max_shift`` or the IK fails. Records the
+        shift of segment ``k`` in ``shifted``."""
+        if not params.regrasp_tol < np.linalg.norm(d) < max_shift:
+            return seg.path
+        T_a = robot.kin.frame_pose(seg.path[0], robot.palm_frame(seg.arm))
+        T_b = robot.kin.frame_pose(seg.path[-1], robot.palm_frame(seg.arm))
+        T_a[:3, 3] += d
+        T_b[:3, 3] += d
+        shift = robot.straight_line(seg.arm, seg.path[0], T_a, None, n=n_shift)
+        line = robot.straight_line(seg.arm, shift[-1], T_b, None) if shift is not None else None
+        if line is None:
+            return seg.path
+        shifted[k] = float(np.linalg.norm(d))
+        return np.vstack([shift, line])
+
     for k, seg in enumerate(script.segments):
         if seg.path is not None:
             idx = robot.arm_index[seg.arm]
@@ -685,18 +703,7 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
                 # (measured, exp2 left hand: 2.5 cm off after the release, pushed 7 cm). The
                 # approach line is shifted by the observed offset (straight palm lines, IK).
                 d = np.asarray(obj.get_pose().p, float) - seg.T_obj_expected[:3, 3]
-                path = seg.path
-                if params.regrasp_tol < np.linalg.norm(d) < params.regrasp_max:
-                    T_a = robot.kin.frame_pose(seg.path[0], robot.palm_frame(seg.arm))
-                    T_b = robot.kin.frame_pose(seg.path[-1], robot.palm_frame(seg.arm))
-                    T_a[:3, 3] += d
-                    T_b[:3, 3] += d
-                    shift = robot.straight_line(seg.arm, seg.path[0], T_a, None, n=3)
-                    app = robot.straight_line(seg.arm, shift[-1], T_b, None) if shift is not None else None
-                    if app is not None:
-                        path = np.vstack([shift, app])
-                        shifted[k] = float(np.linalg.norm(d))
-                run_path(path)
+                run_path(shifted_path(seg, k, d, params.regrasp_max, 3))
             elif seg.kind == "descend" and seg.holder == seg.arm and params.place_correct_max > 0:
                 # put the can down where the plan wants it, not where the in-hand offset takes it:
                 # it sits in the hand up to ~2 cm off the database's in-hand pose (measured, exp1
@@ -704,18 +711,7 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
                 # horizontally by the observed offset (straight palm lines, IK).
                 d = seg.T_obj_expected[:3, 3] - np.asarray(obj.get_pose().p, float)
                 d[2] = 0.0
-                path = seg.path
-                if params.regrasp_tol < np.linalg.norm(d) < params.place_correct_max:
-                    T_a = robot.kin.frame_pose(seg.path[0], robot.palm_frame(seg.arm))
-                    T_b = robot.kin.frame_pose(seg.path[-1], robot.palm_frame(seg.arm))
-                    T_a[:3, 3] += d
-                    T_b[:3, 3] += d
-                    shift = robot.straight_line(seg.arm, seg.path[0], T_a, None, n=5)
-                    dn = robot.straight_line(seg.arm, shift[-1], T_b, None) if shift is not None else None
-                    if dn is not None:
-                        path = np.vstack([shift, dn])
-                        shifted[k] = float(np.linalg.norm(d))
-                run_path(path)
+                run_path(shifted_path(seg, k, d, params.place_correct_max, 5))
             elif seg.kind in ("lift", "retreat") and idx.tobytes() in last_cmd and \
                     np.max(np.abs(last_cmd[idx.tobytes()] - seg.path[0][idx])) > 1e-6:
                 # after a shifted approach: lift straight up from where the hand grasped (going
