@@ -532,8 +532,8 @@ class Results:
                     "the paper's 6 boxes alone, 504 of 1000 'free' candidates started interpenetrating, nearly all "
                     "through the mount, which is 66 mm thick against the palm's 36.5 mm (paper-scale run). The "
                     "rest comes from the object model: the cloud samples the scan's surface, SAPIEN collides with "
-                    "its convex parts, which bulge past it by a few mm. A flat approach such as the plate's "
-                    "then often finds no free pose within ``max_draws_per_box``, hence fewer candidates."
+                    "its convex parts, which bulge past it by a few mm. A flat approach with the mount is rarely "
+                    "free (1.4 % of the plate's draws), hence ``max_draws_per_box`` = 4000."
                     if p.hand_mount_box else
                     "The 6 boxes of the paper omit the flange mount behind the palm, which is thicker than the "
                     "palm (66 vs 36.5 mm), so many 'free' candidates start with the mount in the object."))
