@@ -492,6 +492,10 @@ class Results:
         sh, av, cc = self.shares(), self.averages(), self.crosscheck()
         p = self.params
         L = []
+        # share of (x_t, alpha_t) draws that the collision check let through, lowest object
+        rates = {o: 100.0 * sum(len(c["x_t"]) for c in d["candidates"]) / max(1, sum(c["draws"] for c in d["candidates"]))
+                 for o, d in self.objects.items()}
+        tight = min(rates.items(), key=lambda kv: kv[1]) if rates else ("-", float("nan"))
         beats = [o for o in p.objects if sh[o]["mvbb"]["share"] is not None and sh[o]["a1"]["share"] is not None
                  and sh[o]["mvbb"]["share"] > sh[o]["a1"]["share"]]
         L.append(f"- **The claim 'MVBB beats the A.1 method on every object'** holds on {len(beats)} of "
@@ -532,8 +536,9 @@ class Results:
                     "the paper's 6 boxes alone, 504 of 1000 'free' candidates started interpenetrating, nearly all "
                     "through the mount, which is 66 mm thick against the palm's 36.5 mm (paper-scale run). The "
                     "rest comes from the object model: the cloud samples the scan's surface, SAPIEN collides with "
-                    "its convex parts, which bulge past it by a few mm. A flat approach with the mount is rarely "
-                    "free (1.4 % of the plate's draws), hence ``max_draws_per_box`` = 4000."
+                    "its convex parts, which bulge past it by a few mm. With the mount a pose is rarely free "
+                    f"({tight[1]:.1f} % of the draws on the {tight[0]}), hence ``max_draws_per_box`` = "
+                    f"{p.max_draws_per_box}."
                     if p.hand_mount_box else
                     "The 6 boxes of the paper omit the flange mount behind the palm, which is thicker than the "
                     "palm (66 vs 36.5 mm), so many 'free' candidates start with the mount in the object."))
