@@ -26,10 +26,11 @@ install: $(STAMP)
 
 # Notebooks are executed once, as copies (the committed ones stay output-free): nbmake runs
 # each as a test and keeps its outputs, and the last test builds the book from those copies.
+# Tests write into a fresh results folder, so no earlier run's caches stand in for the code.
 test: $(STAMP)
-	rm -rf $(BUILD)/executed/fast && mkdir -p $(BUILD)/executed/fast
+	rm -rf $(BUILD)/executed/fast $(BUILD)/test-results && mkdir -p $(BUILD)/executed/fast
 	cp notebooks/*.ipynb $(BUILD)/executed/fast/
-	PACMAN_LAB_MODE=fast PACMAN_LAB_BOOK_SRC=$(BUILD)/executed/fast PACMAN_LAB_BOOK_OUT=$(BUILD)/book-fast \
+	PACMAN_LAB_MODE=fast PACMAN_LAB_OUT=$(CURDIR)/$(BUILD)/test-results PACMAN_LAB_BOOK_SRC=$(BUILD)/executed/fast PACMAN_LAB_BOOK_OUT=$(BUILD)/book-fast \
 	  $(PY) -m pytest tests $(BUILD)/executed/fast book/tests --nbmake --nbmake-timeout=900 --overwrite
 
 reproduce: $(STAMP)

@@ -70,7 +70,7 @@ contact model, started on the optimised branch of each implicit step, and the us
 environment (finger and edge forces over time, the handover, the lift, the gait) is measured.
 """),
     code("""
-results = run(params, out=None, progress=True)
+results = run(params, out=modes.output_dir("contact_optimisation", MODE), progress=True)
 """),
     md("""
 ## Problem sizes, IPOPT statistics (beside the paper's n)

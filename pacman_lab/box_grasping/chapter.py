@@ -28,6 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
+from pacman_lab.core.runcache import cached_run
 from pacman_lab.core.seeds import DEFAULT_SEED
 from pacman_lab.softhand_grasping.physics import PhysicsParams
 
@@ -202,6 +203,7 @@ def _rejected_poses(points, cand: poses.BoxCandidates, rng, n: int, hand: HandBo
 
 
 # --------------------------------------------------------------------------- run
+@cached_run("box_grasping")
 def run(params: Params, out: Path | None = None, progress: bool = True) -> "Results":
     """Run the A.2 pipeline and the A.1 baseline on ``params.objects`` (see the module docstring)."""
     from pacman_lab.core.seeds import rng as make_rng

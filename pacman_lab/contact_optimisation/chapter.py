@@ -11,6 +11,7 @@ import numpy as np
 
 from ..core.paper_values import A7
 from ..core.report import Comparison, to_jsonable
+from ..core.runcache import cached_run
 from ..core.seeds import DEFAULT_SEED
 from ..core.tables import markdown_table
 from . import resim as rs
@@ -246,6 +247,7 @@ def _capsule_gait(tr, act, names, nt) -> dict:
 
 
 # ============================================================================ run
+@cached_run("contact_optimisation")
 def run(params: Params, out: Path | None = None, progress: bool = True) -> "Results":
     """Solve every task of ``params.tasks`` (homotopy, IPOPT), re-simulate and measure."""
     os.environ.setdefault("OMP_NUM_THREADS", "1")

@@ -143,7 +143,9 @@ def write_report(out: Path, chapter: Any, params: Any, results: Any, duration_s:
 
     out = Path(out)
     (out / "figures").mkdir(parents=True, exist_ok=True)
-    prov = provenance(mode=mode, seed=getattr(params, "seed", None), duration_s=duration_s)
+    cache = getattr(results, "run_cache", None)
+    prov = provenance(mode=mode, seed=getattr(params, "seed", None), duration_s=duration_s,
+                      extra={"run_cache": cache} if cache else None)
     comparisons = list(results.comparisons())
     checks = results.checks(mode)
     record = {

@@ -25,6 +25,7 @@ import numpy as np
 
 from pacman_lab.core.paper_values import A6
 from pacman_lab.core.report import Comparison
+from pacman_lab.core.runcache import cached_run
 
 from . import builders, conversion, database, graph, planner
 from . import reference_search as rs
@@ -399,6 +400,7 @@ def _nearest_symmetric_goal(G, snap, s, g, T_g):
     return cand, T
 
 
+@cached_run("handoff_planning")
 def run(params: Params, out: Path | None = None, progress: bool = True) -> Results:
     import tempfile
 

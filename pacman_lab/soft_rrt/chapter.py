@@ -14,6 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
+from pacman_lab.core.runcache import cached_run
+
 from .equilibrium import EquilibriumSolver
 from .execution import ExecConfig, run_execution
 from .planner import PlannerConfig, SoftRRTStar, acceptance_rate, densify
@@ -460,6 +462,7 @@ def _run_planner(name, P, qs, qg, cfg, seed, solver):
     return d
 
 
+@cached_run("soft_rrt")
 def run(params: Params, out: Path | None = None, progress: bool = True) -> Results:
     """Run the chapter (see module docstring); ``out`` receives the meshcat scene if given."""
     import os
