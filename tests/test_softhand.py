@@ -135,3 +135,34 @@ def test_free_closure_reaches_steady_state(eta, side):
     # twins equal at rest (identical torque and stiffness), and not wildly apart on the way
     assert h.twin_residual(traj[-1]) < 0.01  # rad; measured ~0.009 at 1 s after the ramp
     assert h.twin_residual(traj) < 0.15
+
+
+def test_hold_abduction_opens_the_fingers_first():
+    """``hold_abduction``: flexion follows ``apply``'s eta, abduction the held eta (ordered release)."""
+    from pacman_lab.sim.scene import load_urdf, make_scene
+
+    h = SoftHand("right")
+    sc = make_scene(dt=1 / 200, ground_z=None, solver_position_iterations=8, solver_velocity_iterations=1, seed=0)
+    art = load_urdf(sc, softhand_urdf("right"), fix_root_link=True)
+    for link in art.get_links():
+        for s in link.get_collision_shapes():
+            s.set_collision_groups([1, 2, 0, 0])
+    drive = SynergyDrive(h, art, disable_gravity=True)
+    for _ in range(400):
+        drive.apply(2.0)
+        sc.step()
+    closed = h.collapse(drive.q_full())
+    drive.hold_abduction(2.0)
+    for _ in range(400):
+        drive.apply(0.0)
+        sc.step()
+    held = h.collapse(drive.q_full())
+    abd = ~h.flex_mask
+    assert np.max(np.abs(held[h.flex_mask])) < 0.1 * np.max(closed[h.flex_mask])  # uncurled
+    np.testing.assert_allclose(held[abd], closed[abd], atol=0.02)  # still spread as when closed
+    assert np.max(np.abs(closed[abd])) > 0.1  # (and spread it was)
+    drive.hold_abduction(None)
+    for _ in range(400):
+        drive.apply(0.0)
+        sc.step()
+    assert np.max(np.abs(drive.q_full())) < 0.1 * np.max(np.abs(closed))  # all open

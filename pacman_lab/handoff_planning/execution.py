@@ -407,18 +407,28 @@ class ExecParams:
     # little fingers swing into the can, see ``release_shake``): exp1's final error was 12.7 /
     # 3.7 / 12.5 / 42.5 cm at 0.02 / 0.3 / 0.6 / 1.5 s (fixed seed, measured); 0.3 s is the best seen
     open_time: float = 0.3
+    # the abduction joints follow the synergy down only once the flexion joints are open: with
+    # one ramp for all, the free (not touching) index and little fingers swing into the can
+    # while still curled and pinch it (see ``release_shake``). Off: exp1 still ends with the can
+    # tipped (11.6 cm vs 10.9 cm; the index finger stays curled at 0.4-0.5 rad, measured)
+    open_abduction_last: bool = False
     open_wait_max: float = 2.0  # s an opening may wait for the fingers to be open (``open_tol``)
     open_tol: float = 0.15  # rad, every finger joint below this: the hand is open
     place_search: float = 0.02  # m a put-down may go on below the planned pose until the object touches the table
     place_step: float = 0.002  # m per step of that search
     place_correct_max: float = 0.04  # m: a put-down's descent is shifted by the can's observed in-hand offset up to this
+    # ... and turned by its observed in-hand tilt up to this (deg; 0: off) ... Off: turning exp1's
+    # put-down 13 deg upright made the can fall at the opening (13.8 cm final vs 10.9 cm, measured)
+    place_tilt_max_deg: float = 0.0
+    place_tilt_tol_deg: float = 2.0  # ... when that tilt exceeds this
     # m the palm rises before a put-down's opening; off: it made exp1 worse (final 18 / 9 cm at
     # 5 / 12 mm, against 42.5 cm without, measured), the grip lifts the can and the fingers re-grip it
     release_lift: float = 0.0
     retreat_speed: float = 0.8  # rad/s joint speed of a retreat (0.1 did not help: 18.9 cm, measured)
     release_shake: float = 0.01  # m amplitude of the palm's shake after a put-down's opening (fingers still curled)
     release_press: float = 0.003  # m the palm goes down onto the can during that shake
-    release_guard: float = 0.01  # m: a put-down's retreat stops when the can rises this much with the hand ...
+    release_guard: float = 0.01  # m: a put-down's retreat stops when the can rises or slides this much ...
+    release_guard_tilt_deg: float = 5.0  # ... or tips this much with the hand, ...
     release_retries: int = 2  # ... goes back down, shakes and tries again this many times
     regrasp_tol: float = 0.003  # m: an approach is shifted onto the observed object beyond this offset
     regrasp_max: float = 0.05  # m: ... and up to this one (beyond: the monitor's business)
@@ -478,6 +488,23 @@ def _to_sapien_pose(T):
 
 def _from_sapien_pose(p) -> np.ndarray:
     return np.asarray(p.to_transformation_matrix(), float)
+
+
+def _axis_alignment(a: np.ndarray, b: np.ndarray, max_deg: float) -> np.ndarray | None:
+    """The smallest rotation taking axis ``a`` onto ``b`` or ``-b`` (the cylinder is symmetric
+    end over end, so either way up is the same pose); None above ``max_deg`` or when 0."""
+    a, b = np.asarray(a, float) / np.linalg.norm(a), np.asarray(b, float) / np.linalg.norm(b)
+    if a @ b < 0:
+        b = -b
+    angle = float(np.arccos(np.clip(a @ b, -1.0, 1.0)))
+    if max_deg <= 0 or angle > np.deg2rad(max_deg):
+        return None
+    from scipy.spatial.transform import Rotation
+
+    axis = np.cross(a, b)
+    if np.linalg.norm(axis) < 1e-12:
+        return np.eye(3)
+    return Rotation.from_rotvec(axis / np.linalg.norm(axis) * angle).as_matrix()
 
 
 CYLINDER_SECTIONS = 24  # sides of the prism that stands for the can (as the A.1 synthesis model)
@@ -593,6 +620,7 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
     events = []
     lowered_by: dict[int, float] = {}  # put-downs continued below the plan (segment -> m)
     shifted: dict[int, float] = {}  # approaches and put-downs moved onto the observed object (segment -> m)
+    turned: dict[int, float] = {}  # put-downs turned to stand the can upright (segment -> deg)
     released_retries: dict[int, int] = {}  # guarded retreats that had to go back down (segment -> times)
     last_cmd: dict = {}  # arm -> last commanded joint targets
     seg_log = []
@@ -647,22 +675,31 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
         for i in robot.arm_index[arm]:
             joints[i].set_drive_velocity_target(0.0)
 
-    def shifted_path(seg, k: int, d, max_shift: float, n_shift: int):
-        """``seg.path`` moved by ``d`` (m, world) as straight palm lines (IK): a short shift
-        of ``n_shift`` points, then the segment's own line shifted; the plain path when the
-        offset is below ``regrasp_tol``, above ``max_shift`` or the IK fails. Records the
-        shift of segment ``k`` in ``shifted``."""
-        if not params.regrasp_tol < np.linalg.norm(d) < max_shift:
+    def shifted_path(seg, k: int, d, max_shift: float, n_shift: int, R=None, pivot=None):
+        """``seg.path`` moved by ``d`` (m, world), and turned by ``R`` about ``pivot`` first if
+        given, as straight palm lines (IK): a short move of ``n_shift`` points, then the
+        segment's own line moved; the plain path when the correction is below ``regrasp_tol``
+        (and ``place_tilt_tol_deg``), the shift above ``max_shift`` or the IK fails. Records the
+        shift of segment ``k`` in ``shifted`` (and the turn in ``turned``)."""
+        angle = 0.0 if R is None else float(np.arccos(np.clip((np.trace(R) - 1) / 2, -1.0, 1.0)))
+        turn = angle > np.deg2rad(params.place_tilt_tol_deg)
+        if np.linalg.norm(d) >= max_shift or (np.linalg.norm(d) <= params.regrasp_tol and not turn):
             return seg.path
-        T_a = robot.kin.frame_pose(seg.path[0], robot.palm_frame(seg.arm))
-        T_b = robot.kin.frame_pose(seg.path[-1], robot.palm_frame(seg.arm))
-        T_a[:3, 3] += d
-        T_b[:3, 3] += d
+        C = np.eye(4)
+        C[:3, 3] = d
+        if turn:
+            Rt = np.eye(4)
+            Rt[:3, :3], Rt[:3, 3] = R, pivot - R @ pivot
+            C = C @ Rt
+        T_a = C @ robot.kin.frame_pose(seg.path[0], robot.palm_frame(seg.arm))
+        T_b = C @ robot.kin.frame_pose(seg.path[-1], robot.palm_frame(seg.arm))
         shift = robot.straight_line(seg.arm, seg.path[0], T_a, None, n=n_shift)
         line = robot.straight_line(seg.arm, shift[-1], T_b, None) if shift is not None else None
         if line is None:
             return seg.path
         shifted[k] = float(np.linalg.norm(d))
+        if turn:
+            turned[k] = float(np.rad2deg(angle))
         return np.vstack([shift, line])
 
     for k, seg in enumerate(script.segments):
@@ -680,13 +717,23 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
                 # (still pinched by curled fingers, see the open) the hand goes back down, shakes
                 # and tries again; without it the can was lifted 10 cm and flung up to 4 m (measured,
                 # exp1 with a 5 mm shake: 418.9 cm final without the guard, 2.6 cm with it)
-                z0 = float(obj.get_pose().p[2])
+                T0 = _from_sapien_pose(obj.get_pose())
+
+                def disturbed():
+                    # the can rises with the hand, or is tipped or dragged by it (a tipped can
+                    # barely rises: measured, exp1 left hand, 90 deg tipped with no 1 cm rise)
+                    T = _from_sapien_pose(obj.get_pose())
+                    tilt = np.arccos(np.clip(abs(T[:3, 2] @ T0[:3, 2]), -1.0, 1.0))
+                    return (T[2, 3] > T0[2, 3] + params.release_guard
+                            or np.linalg.norm(T[:2, 3] - T0[:2, 3]) > params.release_guard
+                            or tilt > np.deg2rad(params.release_guard_tilt_deg))
+
                 q_start = path[0].copy()
                 q_start[idx] = last_cmd[idx_key(seg.arm)] if idx_key(seg.arm) in last_cmd else path[0][idx]
                 for attempt in range(params.release_retries + 1):
                     last = attempt == params.release_retries
                     ok = run_arm(seg.arm, path, params.retreat_speed,
-                                 None if last else (lambda: float(obj.get_pose().p[2]) > z0 + params.release_guard))
+                                 None if last else disturbed)
                     if ok:
                         return
                     released_retries[k] = attempt + 1
@@ -709,9 +756,14 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
                 # it sits in the hand up to ~2 cm off the database's in-hand pose (measured, exp1
                 # left hand: 2.2 cm off the target after the descent). The descent is shifted
                 # horizontally by the observed offset (straight palm lines, IK).
-                d = seg.T_obj_expected[:3, 3] - np.asarray(obj.get_pose().p, float)
+                T_obs = _from_sapien_pose(obj.get_pose())
+                d = seg.T_obj_expected[:3, 3] - T_obs[:3, 3]
                 d[2] = 0.0
-                run_path(shifted_path(seg, k, d, params.place_correct_max, 5))
+                # and upright: it also sits tilted in the hand (12-18 deg, measured, exp1 left
+                # hand), and a can put down on its rim fell over when the hand let go. The
+                # palm line is turned about the can's centre so that its axis comes out as planned
+                R = _axis_alignment(T_obs[:3, 2], seg.T_obj_expected[:3, 2], params.place_tilt_max_deg)
+                run_path(shifted_path(seg, k, d, params.place_correct_max, 5, R=R, pivot=T_obs[:3, 3]))
             elif seg.kind in ("lift", "retreat") and idx.tobytes() in last_cmd and \
                     np.max(np.abs(last_cmd[idx.tobytes()] - seg.path[0][idx])) > 1e-6:
                 # after a shifted approach: lift straight up from where the hand grasped (going
@@ -761,6 +813,9 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
                 if ease is not None:
                     run_arm(seg.arm, ease)
             n = max(1, int((params.close_time if seg.kind == "close" else params.open_time) / params.dt))
+            ordered = seg.kind == "open" and params.open_abduction_last
+            if ordered:
+                drive.hold_abduction(eta0)
             for j in range(1, n + 1):
                 drive.apply(eta0 + (seg.eta - eta0) * j / n)
                 step()
@@ -772,10 +827,21 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
                 # retreats springs open on the way and flicks the can (measured, exp2: a joint
                 # at 1.53 rad at the retreat's start, the can pushed 5.7 cm). Wait until open.
                 qi = hands[seg.arm].index
-                for _ in range(int(params.open_wait_max / params.dt)):
-                    if np.max(np.abs(np.asarray(art.get_qpos(), float)[qi])) < params.open_tol:
-                        break
-                    step()
+
+                def wait_open(idx):
+                    for _ in range(int(params.open_wait_max / params.dt)):
+                        if np.max(np.abs(np.asarray(art.get_qpos(), float)[idx])) < params.open_tol:
+                            break
+                        step()
+
+                if ordered:
+                    # uncurl first, then un-spread: see ``ExecParams.open_abduction_last``
+                    wait_open(qi[drive._is_half])
+                    for j in range(1, n + 1):
+                        drive.hold_abduction(eta0 * (1.0 - j / n))
+                        step()
+                    drive.hold_abduction(None)
+                wait_open(qi)
                 if (params.release_shake > 0 and prev is not None and prev.kind == "descend" and prev.arm == seg.arm
                         and np.max(np.abs(np.asarray(art.get_qpos(), float)[qi])) >= params.open_tol):
                     # fingers still curled after a put-down: the index and little fingers, free
@@ -798,6 +864,7 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
         touch = sorted({c.a for c in contacts_between(scene, lambda n: n.endswith("_link") and "hand" in n, "cylinder")})
         seg_log.append({"segment": k, "kind": seg.kind, "arm": SIDES[seg.arm], "t": nstep * params.dt,
                         "lowered_m": lowered_by.get(k, 0.0), "approach_shifted_m": shifted.get(k, 0.0),
+                        "turned_deg": turned.get(k, 0.0),
                         "retreat_retries": released_retries.get(k, 0),
                         "object_xyz": T_now[:3, 3].tolist(),
                         "deviation_m": (float(np.linalg.norm(T_now[:3, 3] - seg.T_obj_expected[:3, 3]))

@@ -464,6 +464,7 @@ class SynergyDrive:
             j.set_drive_properties(float(k), float(damping), float(force_limit), "force")
             j.set_drive_target(0.0)
         self.eta = None
+        self._abd_eta = None  # abduction held at this eta (``hold_abduction``); None: follows eta
         self.coupling = float(coupling_stiffness)
         self._ia = np.array([i for i, _ in hand.twin_pairs], dtype=int)
         self._ib = np.array([j for _, j in hand.twin_pairs], dtype=int)
@@ -471,7 +472,8 @@ class SynergyDrive:
         self._calls = 0
         # precomputed pieces of the per-step update (it runs every step: keep it lean)
         k = hand.stiffness_full + self.coupling
-        abd = np.flatnonzero(~hand.is_half)
+        self._is_half = hand.is_half
+        abd = np.flatnonzero(~self._is_half)
         self._abd_joints = [self.joints[i] for i in abd]
         self._abd_per_eta = self._targets_per_eta[abd]
         self._ja = [self.joints[i] for i in self._ia]
@@ -507,13 +509,14 @@ class SynergyDrive:
             if eta == self.eta:
                 return
             self.eta = eta
-            for j, t in zip(self.joints, self._targets_per_eta * eta):
-                j.set_drive_target(float(t))
+            for i, (j, t) in enumerate(zip(self.joints, self._targets_per_eta * eta)):
+                if self._abd_eta is None or self._is_half[i]:
+                    j.set_drive_target(float(t))
             return
         if eta != self.eta:
             self.eta = eta
-            for j, t in zip(self._abd_joints, (self._abd_per_eta * eta).tolist()):
-                j.set_drive_target(t)
+            if self._abd_eta is None:
+                self._set_abduction(eta)
         self._calls += 1
         if (self._calls - 1) % self.coupling_every:
             return
@@ -524,6 +527,19 @@ class SynergyDrive:
             j.set_drive_target(t)
         for j, t in zip(self._jb, tb.tolist()):
             j.set_drive_target(t)
+
+    def _set_abduction(self, eta: float) -> None:
+        for j, t in zip(self._abd_joints, (self._abd_per_eta * eta).tolist()):
+            j.set_drive_target(t)
+
+    def hold_abduction(self, eta: float | None) -> None:
+        """Drive the 5 abduction joints as if the synergy torque were ``eta`` while ``apply``
+        moves the flexion joints; ``None`` hands them back to ``apply``'s ``eta``.
+
+        For an ordered release (``handoff_planning.execution.ExecParams.open_abduction_last``):
+        the fingers uncurl before they un-spread. A.1's closures never call it."""
+        self._abd_eta = None if eta is None else float(eta)
+        self._set_abduction(float(self.eta or 0.0) if eta is None else float(eta))
 
     def q_full(self) -> np.ndarray:
         """The 33 finger joint angles in ``SoftHand.joint_names`` order."""
