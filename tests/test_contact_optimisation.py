@@ -229,3 +229,19 @@ def test_three_finger_time_stepping_keeps_pairwise_contact_rows():
         assert np.all(lam[i] + lam[j] >= G["eps_pair"] * h)
     Q = prob.guess[prob.layout.slice("q")]
     assert np.allclose(Q[2], prob.ref[2]) and np.allclose(Q[3:], Q[3:, :1])  # fingers still, disk turning
+
+
+def test_tasks_in_worker_processes_match_in_process():
+    """``Params.workers``: tasks solved side by side in spawned processes give the same solutions."""
+    from dataclasses import replace
+
+    from pacman_lab.contact_optimisation import Params, run
+
+    p = replace(Params.fast(), tasks=("disk_env", "disk_three_ts"), N=(("disk_env", 10), ("disk_three_ts", 6)),
+                resimulate=False)
+    a = run(replace(p, workers=1), out=None, progress=False)
+    b = run(replace(p, workers=2), out=None, progress=False)
+    assert [t.task for t in b.tasks] == list(p.tasks)
+    for x, y in zip(a.tasks, b.tasks):
+        assert x.status == y.status
+        np.testing.assert_array_equal(np.asarray(x.series["q"]), np.asarray(y.series["q"]))

@@ -47,12 +47,16 @@ class Params:
     # to the task's N and solve only the last homotopy stage there (empty: solve directly)
     coarse_N: tuple[tuple[str, int], ...] = ()
     max_wall_time: float | None = None  # s per IPOPT call (None: unlimited); a capped solve reports its status
+    workers: int = 2  # processes solving tasks side by side (the tasks are independent)
 
     @classmethod
     def paper(cls) -> "Params":
         """The paper's N (and so h = T/N): 180, 160, 200 (Sec. VI-A.1, VI-A.2, VI-B), each
-        warm-started from the fast-mode N by interpolation."""
-        return cls(coarse_N=cls.fast().N)
+        warm-started from the fast-mode N by interpolation. At most 1,500 IPOPT iterations per
+        stage, so that a paper run ends: at these N the capsule and three-finger solves had not
+        converged after 1,176 / 716 iterations (240 s, benchmark); a capped solve reports
+        ``Maximum_Iterations_Exceeded`` and the chapter says so."""
+        return cls(coarse_N=cls.fast().N, max_iter=1500)
 
     @classmethod
     def fast(cls) -> "Params":
@@ -247,28 +251,47 @@ def _capsule_gait(tr, act, names, nt) -> dict:
 
 
 # ============================================================================ run
+def solve_and_analyse(task: str, params: Params, progress: bool = True) -> TaskResult:
+    """One task: solve (homotopy, IPOPT), re-simulate and measure; top level so that a worker
+    process can run it."""
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    N = params.n_of(task)
+    if progress:
+        print(f"[A.7] {task}: N={N} ...", flush=True)
+    model, prob, opt, sol = solve_task(task, N, params)
+    res, sim, em, series = _analyse(task, model, prob, sol, params)
+    G = tk.GEOMETRY.get("disk_three" if task.startswith("disk_three") else
+                        "disk_env" if task.startswith("disk_env") else task)
+    size = dict(sol.size, blocks=[list(b) for b in prob.layout.blocks])
+    if tk.TASKS[task].model == "penalty":
+        size["u_blocks"] = {"a": 2 * model.n_fingers, "ln f_N": model.n_contacts, "sigma": model.n_contacts,
+                            "funnel_slack": model.n_contacts}
+    if progress:
+        print(f"[A.7] {task}: {sol.status} after {sol.iterations} iterations, {sol.solve_time:.1f} s; "
+              f"n = {sol.size['n']}", flush=True)
+    return TaskResult(task, tk.TASKS[task], N, prob.h, size, sol.stats, sol.success,
+                      opt.build_time, res, sim, em, series, G)
+
+
 @cached_run("contact_optimisation")
 def run(params: Params, out: Path | None = None, progress: bool = True) -> "Results":
-    """Solve every task of ``params.tasks`` (homotopy, IPOPT), re-simulate and measure."""
+    """Solve every task of ``params.tasks`` (homotopy, IPOPT), re-simulate and measure.
+
+    The tasks are independent: with ``params.workers`` > 1 they run in that many processes
+    (IPOPT and MUMPS use one core each here), largest N first, results in ``params.tasks`` order."""
     os.environ.setdefault("OMP_NUM_THREADS", "1")
-    results = []
-    for task in params.tasks:
-        N = params.n_of(task)
-        if progress:
-            print(f"[A.7] {task}: N={N} ...", flush=True)
-        model, prob, opt, sol = solve_task(task, N, params)
-        res, sim, em, series = _analyse(task, model, prob, sol, params)
-        G = tk.GEOMETRY.get("disk_three" if task.startswith("disk_three") else
-                            "disk_env" if task.startswith("disk_env") else task)
-        size = dict(sol.size, blocks=[list(b) for b in prob.layout.blocks])
-        if tk.TASKS[task].model == "penalty":
-            size["u_blocks"] = {"a": 2 * model.n_fingers, "ln f_N": model.n_contacts, "sigma": model.n_contacts,
-                                "funnel_slack": model.n_contacts}
-        results.append(TaskResult(task, tk.TASKS[task], N, prob.h, size, sol.stats, sol.success,
-                                  opt.build_time, res, sim, em, series, G))
-        if progress:
-            print(f"[A.7] {task}: {sol.status} after {sol.iterations} iterations, {sol.solve_time:.1f} s; "
-                  f"n = {sol.size['n']}", flush=True)
+    workers = min(max(1, int(params.workers)), len(params.tasks))
+    if workers == 1:
+        results = [solve_and_analyse(task, params, progress) for task in params.tasks]
+    else:
+        import multiprocessing as mp
+        from concurrent.futures import ProcessPoolExecutor
+
+        order = sorted(params.tasks, key=lambda t: -params.n_of(t))
+        with ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn")) as pool:
+            futures = {t: pool.submit(solve_and_analyse, t, params, progress) for t in order}
+            done = {t: f.result() for t, f in futures.items()}
+        results = [done[t] for t in params.tasks]
     r = Results(params, results)
     if out is not None:
         out = Path(out)

@@ -58,6 +58,7 @@ class Params:
     n_snapshots: int = 10             # Fig. 9 panels (a)-(j)
     execution: ExecConfig = field(default_factory=ExecConfig)
     execute: bool = True              # run Sec. V in SAPIEN
+    workers: int = 2                  # processes running the comparison side by side
 
     @classmethod
     def paper(cls) -> "Params":
@@ -443,6 +444,18 @@ def _T(x, y, z, yaw=0.0):
     return T
 
 
+_WORKER_SOLVERS: dict = {}  # per worker process: the equilibrium solver of each problem
+
+
+def _comparison_job(args):
+    """One comparison run in a worker process (its own equilibrium solver, built once)."""
+    name, P, qs, qg, cfg, seed = args
+    key = repr(P)
+    if key not in _WORKER_SOLVERS:
+        _WORKER_SOLVERS[key] = EquilibriumSolver(P)
+    return _run_planner(name, P, qs, qg, cfg, seed, _WORKER_SOLVERS[key])
+
+
 def _run_planner(name, P, qs, qg, cfg, seed, solver):
     from pacman_lab.core.seeds import rng
     if name.startswith("ompl"):
@@ -533,12 +546,24 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> Resul
         if not ompl_available():
             names = [n for n in names if not n.startswith("ompl")]
             say("OMPL not importable: OMPL baselines skipped")
-    for k in range(params.n_seeds):
-        for name in names:
-            d = _run_planner(name, P, q_start, q_goal, cfg_cmp, params.seed + 1000 * k, solver)
-            d["seed_index"] = k
-            comp.append(d)
-            say(f"  seed {k} {name}: t_first {d['first_solution_time']:.3f} s, cost {d['path_cost']:.3f}")
+    jobs = [(k, name) for k in range(params.n_seeds) for name in names]
+    workers = min(max(1, int(params.workers)), len(jobs))
+    if workers == 1:
+        runs = (_run_planner(name, P, q_start, q_goal, cfg_cmp, params.seed + 1000 * k, solver) for k, name in jobs)
+    else:
+        # the budgets are CPU time (process_time), so runs side by side on separate cores
+        # measure the same as one after another
+        import multiprocessing as mp
+        from concurrent.futures import ProcessPoolExecutor
+
+        pool = ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn"))
+        runs = pool.map(_comparison_job, [(name, P, q_start, q_goal, cfg_cmp, params.seed + 1000 * k) for k, name in jobs])
+    for (k, name), d in zip(jobs, runs):
+        d["seed_index"] = k
+        comp.append(d)
+        say(f"  seed {k} {name}: t_first {d['first_solution_time']:.3f} s, cost {d['path_cost']:.3f}")
+    if workers > 1:
+        pool.shutdown()
     timings["comparison"] = time.process_time() - t0
 
     # 5) execution in SAPIEN (Sec. V)
