@@ -151,7 +151,7 @@ def _tiny() -> Params:
                   physics=PhysicsParams(phase1=2.0, phase2=0.5, ramp=1.0), workers=1)
 
 
-def test_chapter_pipeline_traceable_and_resumable(tmp_path):
+def test_chapter_pipeline_traceable_and_resumable(tmp_path, monkeypatch):
     params = _tiny()
     res = run(params, out=tmp_path, progress=False)
     d = json.loads(json.dumps(res.to_dict()))  # JSON-serialisable
@@ -173,6 +173,7 @@ def test_chapter_pipeline_traceable_and_resumable(tmp_path):
     cache = tmp_path / "a1_main.jsonl"
     lines = cache.read_text().splitlines()
     cache.write_text("\n".join(lines[:-1]) + "\n")
+    monkeypatch.setenv("PACMAN_LAB_REUSE", "0")  # past the whole-chapter cache, down to the trial cache
     res2 = run(params, out=tmp_path, progress=False)
     assert [r["key"] for r in res2.records] == [r["key"] for r in recs]
     assert res2.table1() == res.table1()

@@ -216,6 +216,21 @@ class Results:
     def _recs(self, stage: str, obj: str | None = None) -> list:
         return [r for r in self.records if r["inputs"]["stage"] == stage and (obj is None or r["inputs"]["object"] == obj)]
 
+    def failures(self) -> dict:
+        """Per object, the stage-1 postures that ran (not skipped) and did not hold: how they
+        ended, and how many of the drops had >= 2 hand links on the object at the end of phase
+        1 (on the support) but none at the end (the fingers reached it and it fell anyway)."""
+        out = {}
+        for obj in self.params.objects:
+            ran = [r for r in self._recs("points", obj) if r.get("status") == "ok" and r.get("outcome") != "interpenetration"]
+            bad = [r for r in ran if not _stable(r)]
+            drops = [r for r in bad if r.get("outcome") == "dropped"]
+            reached = [r for r in drops if len(r["metrics"].get("phase1_touching") or []) >= 2
+                       and not r["metrics"].get("touching")]
+            out[obj] = {"ran": len(ran), "not_stable": len(bad), "by_outcome": dict(Counter(r.get("outcome") for r in bad)),
+                        "dropped_after_reaching": len(reached)}
+        return out
+
     def table1(self) -> dict:
         """Per object: successful postures / points, clouds and best cloud (A.1 Table I), from
         the point and cloud stages."""
@@ -439,6 +454,15 @@ class Results:
                 f"{m['mass']:.2f} kg): {t1[obj]['successful_postures']} stable postures out of {t1[obj]['trials']} trials "
                 f"(paper {paper}); {t1[obj]['skipped_interpenetration']} starts skipped for "
                 f"interpenetration; stage-1 success rate {100 * t1[obj]['stage1_success_rate']:.0f} %.")
+        for obj, f in self.failures().items():
+            if f["ran"] and t1[obj]["stage1_success_rate"] < 0.05:
+                outs = ", ".join(f"{n} {k}" for k, n in sorted(f["by_outcome"].items(), key=lambda kv: -kv[1]))
+                lines.append(
+                    f"- **Why so few on the {obj}.** Of its {f['ran']} stage-1 postures that ran, {f['not_stable']} did "
+                    f"not hold ({outs}); in {f['dropped_after_reaching']} of the drops two or more hand links touched "
+                    "the object at the end of phase 1, on the support, and none at the end: the fingers reach it "
+                    "but do not hold it once the support is removed (too little enclosure or too little grip; "
+                    "see the solver sensitivity below).")
         share = [t2[o]["palm_force_share_mean"] for o in self.params.objects if t2[o]["palm_force_share_mean"] is not None]
         lines.append(
             "- **Net force and the palm.** The paper's simulator did not measure the palm force (A.1 Sec. VI). We do: "
