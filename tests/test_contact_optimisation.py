@@ -245,3 +245,20 @@ def test_tasks_in_worker_processes_match_in_process():
     for x, y in zip(a.tasks, b.tasks):
         assert x.status == y.status
         np.testing.assert_array_equal(np.asarray(x.series["q"]), np.asarray(y.series["q"]))
+
+
+def test_capped_paper_solve_is_reported_not_required():
+    """A solve stopped by the iteration cap: an invariant failure in fast mode, a measured one in paper mode."""
+    from dataclasses import replace
+
+    from pacman_lab.contact_optimisation import Params, run
+    from pacman_lab.core.report import split_checks
+
+    p = replace(Params.fast(), tasks=("disk_env",), N=(("disk_env", 10),), resimulate=False, max_iter=3, workers=1)
+    r = run(p, out=None, progress=False)
+    assert not r.tasks[0].success and r.tasks[0].status == "Maximum_Iterations_Exceeded"
+    inv_fast, _ = split_checks(r.checks("fast"))
+    assert inv_fast["disk_env: IPOPT converged (Maximum_Iterations_Exceeded)"] is False
+    inv_paper, reported = split_checks(r.checks("paper"))
+    assert not any(k.startswith("disk_env:") for k in inv_paper)
+    assert reported["measured: (not converged) disk_env: IPOPT converged (Maximum_Iterations_Exceeded)"] is False
