@@ -57,6 +57,21 @@ def execution_seconds(nb: dict) -> float | None:
     return (max(ends) - min(starts)).total_seconds()
 
 
+_REUSED = re.compile(r"reusing the run computed \S+ in (\d+) s")
+
+
+def reused_run_seconds(nb: dict) -> float | None:
+    """How long the chapter run took when the notebook reused a finished one (the run cache
+    prints it), else None: then the notebook's own time is the run's."""
+    for cell in nb.get("cells", []):
+        for out in cell.get("outputs", []):
+            text = out.get("text", "")
+            m = _REUSED.search("".join(text) if isinstance(text, list) else text)
+            if m:
+                return float(m.group(1))
+    return None
+
+
 def share_viewer(nb: dict, static: Path) -> int:
     """Replace the inline meshcat viewer script of every scene by one shared file; count scenes."""
     from pacman_lab.viz import share_viewer_script, viewer_script
@@ -104,14 +119,17 @@ def assemble(src: Path, work: Path, mode: str) -> dict:
             raise SystemExit(f"book: {path} has not been executed (no cell timings); run it first")
         scenes = share_viewer(nb, work / "_static")
         (work / path.name).write_text(json.dumps(nb))
-        stats[path.stem] = {"seconds": secs, "scenes": scenes}
+        stats[path.stem] = {"seconds": secs, "scenes": scenes, "reused_run_s": reused_run_seconds(nb)}
     rows = []
     by_nb = {Path(ch.notebook).stem: ch for ch in CHAPTERS}
     for stem, st in stats.items():
         ch = by_nb.get(stem)
         label = f"{ch.section} {ch.annex}" if ch else "models"
         what = ch.reproduces if ch else "objects, hands, arms and the Vito scene"
-        rows.append((label, f"[{stem}]({stem}.ipynb)", what, f"{st['seconds']:.0f} s"))
+        took = f"{st['seconds']:.0f} s"
+        if st.get("reused_run_s") is not None:  # the notebook loaded a finished run (core.runcache)
+            took += f" (its run, reused: {st['reused_run_s']:.0f} s)"
+        rows.append((label, f"[{stem}]({stem}.ipynb)", what, took))
     for section, annex, what in PLANNED:
         rows.append((f"{section} {annex}", "(planned)", what, "–"))
     table = markdown_table(["section", "chapter", "reproduces", f"execution time ({mode})"], rows)

@@ -45,6 +45,17 @@ def test_chapter_page_has_figures(built, chapter):
     assert "Traceback" not in text
 
 
+#: chapters whose runs export meshcat scenes (A.7's planar motions are matplotlib animations)
+MESHCAT_CHAPTERS = ("softhand_grasping", "box_grasping", "soft_rrt", "handoff_planning")
+
+
+@pytest.mark.parametrize("chapter", [c for c in CHAPTERS if c.name in MESHCAT_CHAPTERS], ids=lambda c: c.name)
+def test_chapter_page_shows_its_3d_scenes(built, chapter):
+    html_dir, stats = built
+    stem = Path(chapter.notebook).stem
+    assert stats[stem]["scenes"] >= 1, f"{stem}.html shows none of the chapter's meshcat scenes"
+
+
 def test_meshcat_viewer_is_shared(built):
     html_dir, stats = built
     scenes = sum(s["scenes"] for s in stats.values())

@@ -23,7 +23,7 @@ a planar hand with two 2-DoF fingers holding a disk (7 DoF, planning in the 4 fi
 * the execution of **Sec. V** in SAPIEN: open loop and with an internal-force controller.
 
 Run time: fast mode about 1-2 minutes on a loaded 2-core machine (15 s CPU: short runs, 2 seeds,
-0.4 s budgets); paper mode about 30 minutes (10 seeds x 6 planners x 20 s CPU).
+0.4 s budgets); paper mode about 18 minutes (10 seeds x 6 planners x 20 s CPU, in 2 workers).
 """),
     code("""
 from IPython.display import Markdown, display

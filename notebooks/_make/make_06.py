@@ -27,7 +27,7 @@ aerial handoff or by using the table as a *non-movable end-effector*.
 * beyond the paper (its Sec. VII): quality-aware arc costs and an execution monitor.
 
 Run time: fast mode about 2-3 minutes on 2 cores (25 random databases, two grasp azimuths per
-grasp type, both experiments executed); paper mode about 4 minutes (200 random databases, four
+grasp type, both experiments executed); paper mode about 2 minutes (200 random databases, four
 azimuths).
 """),
     code("""
@@ -134,7 +134,7 @@ for name in params.execute_experiments:
 """),
     code("""
 for name, html in results.scenes().items():
-    show_html(html)
+    display(show_html(html))
 """),
     md("""
 ## Results beside the paper
