@@ -83,13 +83,9 @@ def git_commit() -> str:
         return "unknown"
 
 
-def provenance(mode: str | None = None, seed: int | None = None, duration_s: float | None = None,
-               extra: dict | None = None) -> dict:
-    """Version, commit, mode, seed, machine, library versions and duration of a run."""
+def provenance_libraries() -> dict:
+    """Installed versions of the libraries a result depends on (None: not installed)."""
     from importlib import metadata
-
-    from .. import __version__
-    from .modes import current_mode
 
     libs = {}
     for name in ("numpy", "scipy", "sapien", "pin", "casadi", "ompl", "trimesh", "networkx", "meshcat", "coacd"):
@@ -97,6 +93,16 @@ def provenance(mode: str | None = None, seed: int | None = None, duration_s: flo
             libs[name] = metadata.version(name)
         except metadata.PackageNotFoundError:
             libs[name] = None
+    return libs
+
+
+def provenance(mode: str | None = None, seed: int | None = None, duration_s: float | None = None,
+               extra: dict | None = None) -> dict:
+    """Version, commit, mode, seed, machine, library versions and duration of a run."""
+    from .. import __version__
+    from .modes import current_mode
+
+    libs = provenance_libraries()
     out = {
         "pacman_lab": __version__,
         "git_commit": git_commit(),

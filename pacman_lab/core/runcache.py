@@ -7,9 +7,10 @@ chapter's ``run`` stores its ``Results`` in ``out/_run/<key>.pkl`` and a later c
 same key loads them and says so.
 
 The key covers everything that decides the result: the chapter, its ``Params`` (every field),
-the source of the package (this chapter's subpackage and the shared library, not the other
-chapters), the model assets, and which object-scan sources exist (scans or stand-ins). Any
-change to one of them means a fresh run. ``PACMAN_LAB_REUSE=0`` forces a fresh run anyway;
+the source of the package (the shared library, this chapter's subpackage and those of the
+chapters it imports, not the others), the model assets, the versions of the libraries that
+compute (SAPIEN, CasADi, Pinocchio, ...), and which object-scan sources exist (scans or
+stand-ins). Any change to one of them means a fresh run. ``PACMAN_LAB_REUSE=0`` forces a fresh run anyway;
 batch caches of single trials (A.1, A.2) resume as before underneath.
 """
 from __future__ import annotations
@@ -92,10 +93,17 @@ def _scan_sources() -> list[str]:
     return labels
 
 
+def _library_versions() -> str:
+    from .report import provenance_libraries
+
+    return json.dumps(provenance_libraries(), sort_keys=True)
+
+
 def run_key(chapter: str, params: Any) -> str:
     """The cache key of ``run(params)`` for ``chapter`` (see the module docstring)."""
     h = hashlib.sha256()
-    for part in (chapter, _params_blob(params), source_digest(chapter), json.dumps(_scan_sources())):
+    for part in (chapter, _params_blob(params), source_digest(chapter), _library_versions(),
+                 json.dumps(_scan_sources())):
         h.update(part.encode())
         h.update(b"\0")
     return h.hexdigest()[:20]

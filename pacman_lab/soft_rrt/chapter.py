@@ -558,12 +558,14 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> Resul
 
         pool = ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn"))
         runs = pool.map(_comparison_job, [(name, P, q_start, q_goal, cfg_cmp, params.seed + 1000 * k) for k, name in jobs])
-    for (k, name), d in zip(jobs, runs):
-        d["seed_index"] = k
-        comp.append(d)
-        say(f"  seed {k} {name}: t_first {d['first_solution_time']:.3f} s, cost {d['path_cost']:.3f}")
-    if workers > 1:
-        pool.shutdown()
+    try:
+        for (k, name), d in zip(jobs, runs):
+            d["seed_index"] = k
+            comp.append(d)
+            say(f"  seed {k} {name}: t_first {d['first_solution_time']:.3f} s, cost {d['path_cost']:.3f}")
+    finally:
+        if workers > 1:
+            pool.shutdown(cancel_futures=True)
     timings["comparison"] = time.process_time() - t0
 
     # 5) execution in SAPIEN (Sec. V)
