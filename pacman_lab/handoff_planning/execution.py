@@ -95,8 +95,10 @@ def rrt_connect(robot: VitoPlanner, q_from: np.ndarray, q_to: np.ndarray, arm: i
     solved = ss.solve(time_limit)
     if not solved or "Exact" not in str(solved):
         raise MotionPlanningError(f"RRT-Connect found no path for the {SIDES[arm]} arm in {time_limit} s ({solved})")
-    ss.simplifySolution(1.0)
+    # simplified to convergence, not for a wall-clock second: a time limit made the path (and
+    # so exp1's outcome: 10.1 cm vs 0.7 cm, two paper runs of the same commit) depend on the load
     path = ss.getSolutionPath()
+    og.PathSimplifier(ss.getSpaceInformation()).simplifyMax(path)
     out = []
     for k in range(path.getStateCount()):
         out.append(full(path.getState(k)))
