@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from pacman_lab.sim.batch import check_finite, default_key, load_records, run_batch
+from pacman_lab.sim.batch import check_finite, default_key, load_records, map_in_processes, run_batch
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -40,6 +40,13 @@ def crashing_trial(inp: dict) -> dict:
         os._exit(17)  # a worker dying like a segfaulting PhysX
     time.sleep(0.05)
     return {"metrics": {"y": inp["x"]}}
+
+
+def pid_and_square(x: int) -> tuple[int, int]:
+    if x < 0:
+        raise ValueError(f"negative input {x}")
+    time.sleep(0.05 * (5 - x) if x < 5 else 0)  # early items finish last: order must not follow
+    return os.getpid(), x * x
 
 
 def _lines(p: Path) -> list[dict]:
@@ -99,6 +106,16 @@ def test_spawn_pool_two_workers(tmp_path):
     recs = run_batch(square_trial, [{"x": i} for i in range(7)], cache, workers=2, progress=False)
     assert [r["status"] for r in recs] == ["ok", "ok", "ok", "failed", "failed", "failed", "ok"]
     assert sorted(r["inputs"]["x"] for r in _lines(cache)) == list(range(7))
+
+
+def test_map_in_processes_keeps_order_and_raises():
+    one = list(map_in_processes(pid_and_square, range(6), workers=1))
+    two = list(map_in_processes(pid_and_square, range(6), workers=2))
+    assert [v for _, v in one] == [v for _, v in two] == [x * x for x in range(6)]
+    assert {p for p, _ in one} == {os.getpid()}
+    assert os.getpid() not in {p for p, _ in two}  # ran in the spawned workers
+    with pytest.raises(ValueError, match="negative input -1"):
+        list(map_in_processes(pid_and_square, [1, -1, 2], workers=2))
 
 
 def test_dead_worker_is_isolated_and_recorded(tmp_path):

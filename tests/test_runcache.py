@@ -33,7 +33,9 @@ def test_same_key_reuses_and_says_so(tmp_path, monkeypatch, capsys):
     assert a.run_cache["reused_from"] is None and a.run_cache["duration_s"] >= 0
     b = run(ToyParams(), out=tmp_path, progress=True)
     assert calls == [3] and b.total == a.total == 3
-    assert b.run_cache["reused_from"] == str(runcache.cache_path(tmp_path, "soft_rrt", ToyParams()))
+    path = runcache.cache_path(tmp_path, "soft_rrt", ToyParams())
+    assert b.run_cache["reused_from"] == path.relative_to(tmp_path).as_posix() == f"_run/{path.name}"
+    assert str(tmp_path) not in repr(b.run_cache)  # no machine path in what reports print
     assert "reusing the run computed" in capsys.readouterr().out
 
 

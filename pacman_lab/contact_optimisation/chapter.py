@@ -5,6 +5,7 @@ import json
 import os
 import time
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -14,6 +15,7 @@ from ..core.report import Comparison, to_jsonable
 from ..core.runcache import cached_run
 from ..core.seeds import DEFAULT_SEED
 from ..core.tables import markdown_table
+from ..sim.batch import map_in_processes
 from . import resim as rs
 from . import tasks as tk
 from .transcription import OK_STATUSES, TrajectoryOptimiser, interpolate_guess
@@ -280,18 +282,10 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> "Resu
     The tasks are independent: with ``params.workers`` > 1 they run in that many processes
     (IPOPT and MUMPS use one core each here), largest N first, results in ``params.tasks`` order."""
     os.environ.setdefault("OMP_NUM_THREADS", "1")
-    workers = min(max(1, int(params.workers)), len(params.tasks))
-    if workers == 1:
-        results = [solve_and_analyse(task, params, progress) for task in params.tasks]
-    else:
-        import multiprocessing as mp
-        from concurrent.futures import ProcessPoolExecutor
-
-        order = sorted(params.tasks, key=lambda t: -params.n_of(t))
-        with ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn")) as pool:
-            futures = {t: pool.submit(solve_and_analyse, t, params, progress) for t in order}
-            done = {t: f.result() for t, f in futures.items()}
-        results = [done[t] for t in params.tasks]
+    order = sorted(params.tasks, key=lambda t: -params.n_of(t))
+    done = dict(zip(order, map_in_processes(partial(solve_and_analyse, params=params, progress=progress),
+                                            order, params.workers)))
+    results = [done[t] for t in params.tasks]
     r = Results(params, results)
     if out is not None:
         out = Path(out)

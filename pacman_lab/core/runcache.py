@@ -137,11 +137,14 @@ def cached_run(chapter: str) -> Callable:
                     warnings.warn(f"unreadable run cache {path} ({type(e).__name__}: {e}); recomputing",
                                   stacklevel=2)
                 else:
-                    meta = {**meta, "reused_from": str(path)}
+                    # relative to the chapter's output folder (where its report lives): reports
+                    # and the book must not carry machine paths
+                    rel = path.relative_to(Path(out)).as_posix()
+                    meta = {**meta, "reused_from": rel}
                     _attach(results, meta)
                     if progress:
                         print(f"[{chapter}] reusing the run computed {meta.get('computed', '?')} in "
-                              f"{meta.get('duration_s', float('nan')):.0f} s ({path}); "
+                              f"{meta.get('duration_s', float('nan')):.0f} s ({rel} in the results folder); "
                               f"{REUSE_VAR}=0 recomputes", flush=True)
                     return results
             t0 = time.perf_counter()
@@ -161,7 +164,6 @@ def cached_run(chapter: str) -> Callable:
                 meta_path.write_text(json.dumps(meta, indent=1))
             _attach(results, {**meta, "reused_from": None})
             return results
-        wrapper.uncached = fn
         return wrapper
     return deco
 

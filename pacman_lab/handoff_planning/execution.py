@@ -419,10 +419,6 @@ class ExecParams:
     place_search: float = 0.02  # m a put-down may go on below the planned pose until the object touches the table
     place_step: float = 0.002  # m per step of that search
     place_correct_max: float = 0.04  # m: a put-down's descent is shifted by the can's observed in-hand offset up to this
-    # ... and turned by its observed in-hand tilt up to this (deg; 0: off) ... Off: turning exp1's
-    # put-down 13 deg upright made the can fall at the opening (13.8 cm final vs 10.9 cm, measured)
-    place_tilt_max_deg: float = 0.0
-    place_tilt_tol_deg: float = 2.0  # ... when that tilt exceeds this
     # m the palm rises before a put-down's opening; off: it made exp1 worse (final 18 / 9 cm at
     # 5 / 12 mm, against 42.5 cm without, measured), the grip lifts the can and the fingers re-grip it
     release_lift: float = 0.0
@@ -490,23 +486,6 @@ def _to_sapien_pose(T):
 
 def _from_sapien_pose(p) -> np.ndarray:
     return np.asarray(p.to_transformation_matrix(), float)
-
-
-def _axis_alignment(a: np.ndarray, b: np.ndarray, max_deg: float) -> np.ndarray | None:
-    """The smallest rotation taking axis ``a`` onto ``b`` or ``-b`` (the cylinder is symmetric
-    end over end, so either way up is the same pose); None above ``max_deg`` or when 0."""
-    a, b = np.asarray(a, float) / np.linalg.norm(a), np.asarray(b, float) / np.linalg.norm(b)
-    if a @ b < 0:
-        b = -b
-    angle = float(np.arccos(np.clip(a @ b, -1.0, 1.0)))
-    if max_deg <= 0 or angle > np.deg2rad(max_deg):
-        return None
-    from scipy.spatial.transform import Rotation
-
-    axis = np.cross(a, b)
-    if np.linalg.norm(axis) < 1e-12:
-        return np.eye(3)
-    return Rotation.from_rotvec(axis / np.linalg.norm(axis) * angle).as_matrix()
 
 
 CYLINDER_SECTIONS = 24  # sides of the prism that stands for the can (as the A.1 synthesis model)
@@ -622,7 +601,6 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
     events = []
     lowered_by: dict[int, float] = {}  # put-downs continued below the plan (segment -> m)
     shifted: dict[int, float] = {}  # approaches and put-downs moved onto the observed object (segment -> m)
-    turned: dict[int, float] = {}  # put-downs turned to stand the can upright (segment -> deg)
     released_retries: dict[int, int] = {}  # guarded retreats that had to go back down (segment -> times)
     last_cmd: dict = {}  # arm -> last commanded joint targets
     seg_log = []
@@ -677,31 +655,22 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
         for i in robot.arm_index[arm]:
             joints[i].set_drive_velocity_target(0.0)
 
-    def shifted_path(seg, k: int, d, max_shift: float, n_shift: int, R=None, pivot=None):
-        """``seg.path`` moved by ``d`` (m, world), and turned by ``R`` about ``pivot`` first if
-        given, as straight palm lines (IK): a short move of ``n_shift`` points, then the
-        segment's own line moved; the plain path when the correction is below ``regrasp_tol``
-        (and ``place_tilt_tol_deg``), the shift above ``max_shift`` or the IK fails. Records the
-        shift of segment ``k`` in ``shifted`` (and the turn in ``turned``)."""
-        angle = 0.0 if R is None else float(np.arccos(np.clip((np.trace(R) - 1) / 2, -1.0, 1.0)))
-        turn = angle > np.deg2rad(params.place_tilt_tol_deg)
-        if np.linalg.norm(d) >= max_shift or (np.linalg.norm(d) <= params.regrasp_tol and not turn):
+    def shifted_path(seg, k: int, d, max_shift: float, n_shift: int):
+        """``seg.path`` moved by ``d`` (m, world) as straight palm lines (IK): a short shift
+        of ``n_shift`` points, then the segment's own line shifted; the plain path when the
+        offset is below ``regrasp_tol``, above ``max_shift`` or the IK fails. Records the
+        shift of segment ``k`` in ``shifted``."""
+        if not params.regrasp_tol < np.linalg.norm(d) < max_shift:
             return seg.path
-        C = np.eye(4)
-        C[:3, 3] = d
-        if turn:
-            Rt = np.eye(4)
-            Rt[:3, :3], Rt[:3, 3] = R, pivot - R @ pivot
-            C = C @ Rt
-        T_a = C @ robot.kin.frame_pose(seg.path[0], robot.palm_frame(seg.arm))
-        T_b = C @ robot.kin.frame_pose(seg.path[-1], robot.palm_frame(seg.arm))
+        T_a = robot.kin.frame_pose(seg.path[0], robot.palm_frame(seg.arm))
+        T_b = robot.kin.frame_pose(seg.path[-1], robot.palm_frame(seg.arm))
+        T_a[:3, 3] += d
+        T_b[:3, 3] += d
         shift = robot.straight_line(seg.arm, seg.path[0], T_a, None, n=n_shift)
         line = robot.straight_line(seg.arm, shift[-1], T_b, None) if shift is not None else None
         if line is None:
             return seg.path
         shifted[k] = float(np.linalg.norm(d))
-        if turn:
-            turned[k] = float(np.rad2deg(angle))
         return np.vstack([shift, line])
 
     for k, seg in enumerate(script.segments):
@@ -758,14 +727,9 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
                 # it sits in the hand up to ~2 cm off the database's in-hand pose (measured, exp1
                 # left hand: 2.2 cm off the target after the descent). The descent is shifted
                 # horizontally by the observed offset (straight palm lines, IK).
-                T_obs = _from_sapien_pose(obj.get_pose())
-                d = seg.T_obj_expected[:3, 3] - T_obs[:3, 3]
+                d = seg.T_obj_expected[:3, 3] - np.asarray(obj.get_pose().p, float)
                 d[2] = 0.0
-                # and upright: it also sits tilted in the hand (12-18 deg, measured, exp1 left
-                # hand), and a can put down on its rim fell over when the hand let go. The
-                # palm line is turned about the can's centre so that its axis comes out as planned
-                R = _axis_alignment(T_obs[:3, 2], seg.T_obj_expected[:3, 2], params.place_tilt_max_deg)
-                run_path(shifted_path(seg, k, d, params.place_correct_max, 5, R=R, pivot=T_obs[:3, 3]))
+                run_path(shifted_path(seg, k, d, params.place_correct_max, 5))
             elif seg.kind in ("lift", "retreat") and idx.tobytes() in last_cmd and \
                     np.max(np.abs(last_cmd[idx.tobytes()] - seg.path[0][idx])) > 1e-6:
                 # after a shifted approach: lift straight up from where the hand grasped (going
@@ -838,7 +802,7 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
 
                 if ordered:
                     # uncurl first, then un-spread: see ``ExecParams.open_abduction_last``
-                    wait_open(qi[drive._is_half])
+                    wait_open(qi[drive.hand.is_half])
                     for j in range(1, n + 1):
                         drive.hold_abduction(eta0 * (1.0 - j / n))
                         step()
@@ -866,7 +830,6 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
         touch = sorted({c.a for c in contacts_between(scene, lambda n: n.endswith("_link") and "hand" in n, "cylinder")})
         seg_log.append({"segment": k, "kind": seg.kind, "arm": SIDES[seg.arm], "t": nstep * params.dt,
                         "lowered_m": lowered_by.get(k, 0.0), "approach_shifted_m": shifted.get(k, 0.0),
-                        "turned_deg": turned.get(k, 0.0),
                         "retreat_retries": released_retries.get(k, 0),
                         "object_xyz": T_now[:3, 3].tolist(),
                         "deviation_m": (float(np.linalg.norm(T_now[:3, 3] - seg.T_obj_expected[:3, 3]))

@@ -33,7 +33,7 @@ from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
-__all__ = ["run_batch", "default_key", "load_records", "check_finite"]
+__all__ = ["run_batch", "default_key", "load_records", "check_finite", "map_in_processes"]
 
 #: Values beyond this magnitude mark a trial as unstable (PhysX blow-ups give ~1e8..1e30).
 DEFAULT_MAX_ABS = 1e6
@@ -298,3 +298,23 @@ def _run_pool(trial_fn, todo, workers, max_abs, finish) -> None:
                     solo.append((k, i))
         finally:
             pool.shutdown(wait=not broken, cancel_futures=True)
+
+
+def map_in_processes(fn: Callable, items: Iterable, workers: int):
+    """``fn(item)`` for every item, in order, in up to ``workers`` spawned processes (one
+    process: in this one). A generator: results come as soon as they are next in order.
+
+    For independent jobs whose results are objects rather than trial records, with no cache
+    (``run_batch`` is the resumable, fault-isolating runner for trials); ``fn`` must be a
+    picklable top-level function, as for ``run_batch``."""
+    items = list(items)
+    workers = min(max(1, int(workers)), len(items)) if items else 1
+    if workers == 1:
+        yield from map(fn, items)
+        return
+    with cf.ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn")) as pool:
+        try:
+            yield from pool.map(fn, items)
+        except BaseException:
+            pool.shutdown(cancel_futures=True)
+            raise

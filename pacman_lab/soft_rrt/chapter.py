@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from pacman_lab.core.runcache import cached_run
+from pacman_lab.sim.batch import map_in_processes
 
 from .equilibrium import EquilibriumSolver
 from .execution import ExecConfig, run_execution
@@ -448,7 +449,8 @@ _WORKER_SOLVERS: dict = {}  # per worker process: the equilibrium solver of each
 
 
 def _comparison_job(args):
-    """One comparison run in a worker process (its own equilibrium solver, built once)."""
+    """One comparison run (in a worker process or this one; its equilibrium solver built once
+    per process)."""
     name, P, qs, qg, cfg, seed = args
     key = repr(P)
     if key not in _WORKER_SOLVERS:
@@ -547,25 +549,14 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> Resul
             names = [n for n in names if not n.startswith("ompl")]
             say("OMPL not importable: OMPL baselines skipped")
     jobs = [(k, name) for k in range(params.n_seeds) for name in names]
-    workers = min(max(1, int(params.workers)), len(jobs))
-    if workers == 1:
-        runs = (_run_planner(name, P, q_start, q_goal, cfg_cmp, params.seed + 1000 * k, solver) for k, name in jobs)
-    else:
-        # the budgets are CPU time (process_time), so runs side by side on separate cores
-        # measure the same as one after another
-        import multiprocessing as mp
-        from concurrent.futures import ProcessPoolExecutor
-
-        pool = ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn"))
-        runs = pool.map(_comparison_job, [(name, P, q_start, q_goal, cfg_cmp, params.seed + 1000 * k) for k, name in jobs])
-    try:
-        for (k, name), d in zip(jobs, runs):
-            d["seed_index"] = k
-            comp.append(d)
-            say(f"  seed {k} {name}: t_first {d['first_solution_time']:.3f} s, cost {d['path_cost']:.3f}")
-    finally:
-        if workers > 1:
-            pool.shutdown(cancel_futures=True)
+    # the budgets are CPU time (process_time), so runs side by side on separate cores measure
+    # the same as one after another
+    runs = map_in_processes(_comparison_job, [(name, P, q_start, q_goal, cfg_cmp, params.seed + 1000 * k)
+                                              for k, name in jobs], params.workers)
+    for (k, name), d in zip(jobs, runs):
+        d["seed_index"] = k
+        comp.append(d)
+        say(f"  seed {k} {name}: t_first {d['first_solution_time']:.3f} s, cost {d['path_cost']:.3f}")
     timings["comparison"] = time.process_time() - t0
 
     # 5) execution in SAPIEN (Sec. V)
