@@ -10,6 +10,9 @@ Usage:  OMP_NUM_THREADS=1 python benchmarks/bench_contact_optimisation.py [--pap
   on one task: build time and the time IPOPT spent in function/derivative evaluations;
 * linear solvers: each one IPOPT can load here (MUMPS, SPRAL; MA27/MA57 of HSL are tried and the
   loading error is recorded);
+* lifted vs condensed midpoints (x_bar_k of eq. 6 a variable, or substituted by (x_k + x_k+1)/2):
+  disk_env solved directly (full homotopy) at ``--midpoints-N``: iterations, time, objective and
+  the funnel excess of the optimum reached;
 * growth with N on one task.
 Results are written to benchmarks/results/contact_optimisation.json (all ratios from one run).
 """
@@ -46,6 +49,27 @@ def _solve(task: str, N: int, **kw) -> dict:
             "last_stage_eval_s": evals, "stages": [(s["status"], s["iterations"], round(s["time"], 2)) for s in sol.stats]}
 
 
+def _midpoints(N: int) -> list[dict]:
+    from pacman_lab.contact_optimisation import resim
+
+    rows = []
+    for condense in (False, True):
+        model, prob = tk.build("disk_env", N)
+        t0 = time.perf_counter()
+        opt = TrajectoryOptimiser(prob, graph="expand", max_iter=3000, condense=condense)
+        build = time.perf_counter() - t0
+        sol = opt.solve(require_success=False)
+        res = resim.penalty_residuals(model, prob, sol.W, prob.homotopy[-1])
+        n = sol.size["n_condensed"] if condense else sol.size["n"]
+        rows.append({"task": "disk_env", "N": N, "condensed": condense, "n": n, "build_s": build,
+                     "solve_s": sol.solve_time, "iterations": sol.iterations, "status": sol.status,
+                     "ms_per_iteration": 1e3 * sol.solve_time / max(1, sol.iterations), "f": sol.f,
+                     "funnel_excess_m_s": res["funnel_eq4_max_excess"]})
+        print("midpoints", "condensed" if condense else "lifted", N, sol.status, sol.iterations,
+              f"{sol.solve_time:.1f}s f={sol.f:.4g}", flush=True)
+    return rows
+
+
 def _solve_chapter(task: str, params) -> dict:
     """One task exactly as the chapter solves it (paper mode: coarse-to-fine warm start)."""
     N = params.n_of(task)
@@ -68,6 +92,8 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="skip the per-task solves (graph/solver/growth only)")
     ap.add_argument("--only-tasks", action="store_true",
                     help="only the per-task solves; merged into the existing results file (one task at a time)")
+    ap.add_argument("--midpoints-N", type=int, default=40, help="N of the lifted/condensed comparison")
+    ap.add_argument("--only-midpoints", action="store_true", help="only that comparison (merged into the results)")
     ap.add_argument("--max-wall", type=float, default=None, help="s per IPOPT call (the capped status is recorded)")
     args = ap.parse_args(argv)
     params = ch.Params.paper() if args.paper else ch.Params.fast()
@@ -80,6 +106,11 @@ def main(argv=None):
                 "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())})
     out.pop("mode", None)
 
+    if args.only_midpoints:
+        out.setdefault("midpoints", {})[str(args.midpoints_N)] = _midpoints(args.midpoints_N)
+        path.write_text(json.dumps(out, indent=1))
+        print(path)
+        return 0
     if not args.quick:
         rows = out.setdefault(f"per_task_{mode}", {})
         for task in args.tasks.split(","):
@@ -116,6 +147,8 @@ def main(argv=None):
         solvers.append(r)
         print("linear solver", ls, r.get("status", r.get("error")), flush=True)
     out["linear_solvers"] = solvers
+
+    out.setdefault("midpoints", {})[str(args.midpoints_N)] = _midpoints(args.midpoints_N)
 
     growth = []
     for N in (6, 12, 24):

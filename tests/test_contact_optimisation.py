@@ -262,3 +262,29 @@ def test_capped_paper_solve_is_reported_not_required():
     inv_paper, reported = split_checks(r.checks("paper"))
     assert not any(k.startswith("disk_env:") for k in inv_paper)
     assert reported["measured: (not converged) disk_env: IPOPT converged (Maximum_Iterations_Exceeded)"] is False
+
+
+def test_condensed_midpoints_are_the_same_nlp():
+    """x_bar_k substituted by (x_k + x_k+1)/2 (eq. 6): the same f and the same kept constraints at a
+    trajectory whose midpoints hold, 2 nx fewer variables and rows per interval, and a solution whose
+    midpoint rows hold exactly."""
+    model, prob = tasks.build("disk_env", 6)
+    lifted, condensed = TrajectoryOptimiser(prob), TrajectoryOptimiser(prob, condense=True)
+    nx, N = prob.nx, prob.N
+    W = prob.guess.copy()
+    X = np.c_[prob.w_init[prob.layout.slice("x")], W[prob.layout.slice("x")]]
+    W[prob.layout.slice("xbar")] = 0.5 * (X[:, :-1] + X[:, 1:])
+    p = prob.homotopy[-1]
+    f1, g1 = (np.array(a).ravel() for a in lifted.fg(lifted.variables(W), p))
+    f2, g2 = (np.array(a).ravel() for a in condensed.fg(condensed.variables(W), p))
+    assert condensed.variables(W).size == lifted.variables(W).size - nx * N
+    assert g2.size == g1.size - nx * N
+    G1 = g1.reshape(prob.ng, N, order="F")
+    mid = np.arange(nx, 2 * nx)
+    assert np.allclose(G1[mid], 0.0, atol=1e-12)
+    assert np.allclose(np.delete(G1, mid, axis=0).ravel(order="F"), g2, rtol=1e-9, atol=1e-9)
+    assert np.isclose(f1[0], f2[0], rtol=1e-12)
+    assert prob.size()["n_condensed"] == prob.size()["n"] - nx * N
+    sol = condensed.solve(require_success=False, homotopy=prob.homotopy[:1])
+    Xs = np.c_[prob.w_init[prob.layout.slice("x")], sol.W[prob.layout.slice("x")]]
+    assert np.allclose(sol.W[prob.layout.slice("xbar")], 0.5 * (Xs[:, :-1] + Xs[:, 1:]), atol=1e-12)

@@ -50,6 +50,13 @@ class Params:
     coarse_N: tuple[tuple[str, int], ...] = ()
     max_wall_time: float | None = None  # s per IPOPT call (None: unlimited); a capped solve reports its status
     workers: int = 2  # processes solving tasks side by side (the tasks are independent)
+    # penalty tasks: x_bar_k of eq. 6 substituted by (x_k + x_k+1)/2 instead of being a variable
+    # with its defining equality (``TrajectoryOptimiser(condense=True)``). Measured on disk_env at
+    # N = 180 solved directly: the same optimum (f = 32800.3) in 63 instead of 104 s (1,013 vs 890
+    # iterations, 63 vs 117 ms each: the KKT system is smaller). Off: on the chapter's
+    # coarse-to-fine path the condensed fine stage took 1,426 iterations to an optimum that slips
+    # on e1 (funnel excess 6 cm/s), where the lifted one takes 595 to a slip-free one.
+    condense_midpoints: bool = False
 
     @classmethod
     def paper(cls) -> "Params":
@@ -114,7 +121,8 @@ def solve_task(task: str, N: int, params: Params, require_success: bool = False)
     stage solved at N; the coarse stages are kept in ``solution.stats`` (marked ``"N"``).
     """
     Nc = dict(params.coarse_N).get(task, 0)
-    kw = dict(graph=params.graph, linear_solver=params.linear_solver, max_iter=params.max_iter, tol=params.tol)
+    kw = dict(graph=params.graph, linear_solver=params.linear_solver, max_iter=params.max_iter, tol=params.tol,
+              condense=params.condense_midpoints)
     cap = {} if params.max_wall_time is None else {"ipopt.max_wall_time": float(params.max_wall_time)}
     model, prob = tk.build(task, N)
     if 0 < Nc < N:

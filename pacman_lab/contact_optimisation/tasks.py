@@ -220,7 +220,7 @@ def _penalty_problem(name: str, model: PenaltyModel, N: int, T: float, mu: float
         name=name, N=N, h=h, layout=layout, nx=nx, stage=stage, lbg=lbg, ubg=ubg, lbw=lbw, ubw=ubw,
         w_init=w_init, ref=ref, p_names=["f_N0", "f_hat", "g_hat", "c1", "c2", "c3", "mu", "rho_funnel"],
         homotopy=[np.r_[pp_vector(p, mu), r] for p, r in zip(homotopy, funnel_penalty)], w_scale=w_scale, g_scale=g_scale,
-        guess=guess, meta=meta)
+        guess=guess, meta=meta, midpoint=("xbar", "x", nx))
 
 
 def build_disk_env(N: int, lift_variant: bool = False) -> tuple[PenaltyModel, MultiStageProblem]:
