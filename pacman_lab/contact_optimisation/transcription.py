@@ -20,6 +20,7 @@ import casadi as ca
 import numpy as np
 
 OK_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+ACCEPTABLE_TOL = 1e-4  # IPOPT's acceptable_tol: "Solved_To_Acceptable_Level" certifies this, not tol
 
 
 class SolveFailed(RuntimeError):
@@ -167,7 +168,7 @@ class TrajectoryOptimiser:
             "ipopt.linear_solver": linear_solver,
             "ipopt.max_iter": max_iter,
             "ipopt.tol": tol,
-            "ipopt.acceptable_tol": 1e-4,
+            "ipopt.acceptable_tol": ACCEPTABLE_TOL,
             "ipopt.acceptable_iter": 10,
             "ipopt.mu_strategy": "adaptive",
             "ipopt.print_level": print_level,

@@ -39,7 +39,10 @@ class PhysicsParams:
       without damping; 1.6 rad residual under load with it), joint armature 1e-6..1e-4
       (ejections, forces 3-10x the reference), convex parts capped at 32-64 vertices (no
       speed-up: the cost is the 33-DoF articulation, 6.5x real time per core with no
-      contact at all at 1/500-20).
+      contact at all at 1/500-20), and the PhysX scene flags (third session, 4 cup postures,
+      simulated over CPU time: 3.6x as set, 4.3x without enhanced determinism, which
+      ``sim.scene`` keeps for bit-identical reruns, 4.0x without PCM, which changed one outcome,
+      3.3x with friction only in the last iterations).
       contact_offset = 2 mm: contacts are generated within this gap; a small value keeps
         the number of near-miss pairs (Python-side cost, STACK-NOTES) low.
     Phases (A.1 Sec. V, PaperValue ``A1.protocol``)
