@@ -59,7 +59,12 @@ class Params:
     #     converges (Solved_To_Acceptable_Level, 1,324 iterations, 87-131 s, eq. 6 residual 7e-6;
     #     gait, no slip);
     #   disk_env: lifted converges slip-free in 595 iterations (f = 2.70), condensed in 796 to an
-    #     optimum that slips on e1 (funnel excess 6 cm/s, f = 37058): so it stays lifted.
+    #     optimum that slips on e1 (funnel excess 6 cm/s, f = 37058): so it stays lifted;
+    #   disk_env_lift: lifted converges (1,766 iterations), condensed stops at the cap.
+    # The path is this sensitive to anything: METIS ordering in MUMPS instead of the default took
+    # disk_env's lifted fine stage to the cap as well. In that stage 525 of 596 iterations needed
+    # IPOPT's inertia correction (a second factorisation), which is why an iteration costs
+    # ~150 ms at N = 180, not the ~80 ms of one factorisation.
     condense_midpoints: tuple[str, ...] = ("disk_three",)
 
     @classmethod

@@ -422,7 +422,34 @@ class ExecParams:
     # m the palm rises before a put-down's opening; off: it made exp1 worse (final 18 / 9 cm at
     # 5 / 12 mm, against 42.5 cm without, measured), the grip lifts the can and the fingers re-grip it
     release_lift: float = 0.0
+    # N: a put-down's opening (``yielding_open``) first eases the palm up until the table carries no
+    # more than the can's weight (``release_ease_*``), then, during the synergy ramp, the palm
+    # yields in the horizontal plane to the push of the opening fingers on the can (the sum of
+    # their contact normal forces; palm, knuckles and friction left out, so that the palm's own
+    # drag does not steer it) when it exceeds this: a straight step of ``release_yield_step``
+    # while the ramp pauses, up to ``release_yield_max``. An open finger whose rest pose lies
+    # inside the can otherwise pushes it away (the thumb on the lying can, exp2) or pinches it
+    # (the index and little fingers around the standing can, abduction springs, 4 N each: exp1),
+    # and the retreat lifts it. Measured, paper mode (fixed scripts), exp1 final: 1.0 cm / 0 deg
+    # (9.0 cm / 7 deg without), hand clear of the can after the opening, no retreat retry; 1.9 /
+    # 1.4 cm at open_time 0.25 / 0.4. Ease alone (release_yield_max 0): 1.3 / 9.6 cm / 11.7 m at
+    # open_time 0.3 / 0.25 / 0.4; yield alone (release_ease_max 0): the can flung 84 cm. The net
+    # contact force (friction included) instead of the normals: 0.7 to 8.5 cm over 1-2.5 N and
+    # 3-5 mm steps. exp2 not solved: its first put-down ends 2.0 cm / 14 deg off (2.2 cm / 10 deg
+    # without) and the left side grasp still loses the can on the lift (34.9 cm / 49 deg, monitor
+    # stop; 29.9 cm / 53 deg without). 0: off (plain ramp).
+    release_yield_force: float = 1.5
+    release_yield_step: float = 0.004  # m
+    release_yield_max: float = 0.04  # m
+    release_ease_max: float = 0.02  # m the palm may rise first, in steps of ``release_ease_step`` (see ``yielding_open``)
+    release_ease_step: float = 0.001  # m
+    release_yield_extra: float = 0.3  # s the palm goes on yielding after the ramp (the fingers still open)
     retreat_speed: float = 0.8  # rad/s joint speed of a retreat (0.1 did not help: 18.9 cm, measured)
+    # palm-frame axes of the shake (``shake``): x is the palm normal, so (0, 1) strokes along the
+    # normal and across the palm, (1, 2) in the palm's plane. (1, 2) measured, exp1: the opening
+    # leaves the can 1.1 cm off instead of 4.5 cm but the pinch still lifts it (9.8 cm final,
+    # without ``release_yield_force``); 1.7 cm with it, against 1.0 cm with (0, 1). Kept at (0, 1).
+    release_shake_axes: tuple = (0, 1)
     release_shake: float = 0.01  # m amplitude of the palm's shake after a put-down's opening (fingers still curled)
     release_press: float = 0.003  # m the palm goes down onto the can during that shake
     release_guard: float = 0.01  # m: a put-down's retreat stops when the can rises or slides this much ...
@@ -601,6 +628,7 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
     events = []
     lowered_by: dict[int, float] = {}  # put-downs continued below the plan (segment -> m)
     shifted: dict[int, float] = {}  # approaches and put-downs moved onto the observed object (segment -> m)
+    yielded_by: dict[int, float] = {}  # put-down openings during which the palm yielded (segment -> m)
     released_retries: dict[int, int] = {}  # guarded retreats that had to go back down (segment -> times)
     last_cmd: dict = {}  # arm -> last commanded joint targets
     seg_log = []
@@ -642,7 +670,8 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
         q_a[robot.arm_index[arm]] = last_cmd[idx_key(arm)]
         T0 = robot.kin.frame_pose(q_a, robot.palm_frame(arm))
         T0[2, 3] -= params.release_press
-        for off in [np.zeros(3)] + [sg * params.release_shake * T0[:3, ax] for ax in (0, 1) for sg in (1, -1)] + [np.zeros(3)]:
+        for off in [np.zeros(3)] + [sg * params.release_shake * T0[:3, ax] for ax in params.release_shake_axes
+                                    for sg in (1, -1)] + [np.zeros(3)]:
             T_s = T0.copy()
             T_s[:3, 3] += off
             q_now = base.copy()
@@ -654,6 +683,59 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
             step(int(0.1 / params.dt))
         for i in robot.arm_index[arm]:
             joints[i].set_drive_velocity_target(0.0)
+
+    def finger_push(arm) -> np.ndarray:
+        """Horizontal sum of the normal forces the can exerts on ``arm``'s fingers (palm and
+        knuckle links left out, friction left out)."""
+        F = np.zeros(3)
+        for c in contacts_between(scene, lambda nm: nm.startswith(SIDES[arm] + "_hand"), "cylinder"):
+            if "palm" in c.a or "knuckle" in c.a:
+                continue
+            nn = np.asarray(c.normal, float)  # from the can into the finger
+            F += max(0.0, float(np.asarray(c.force, float) @ nn)) * nn
+        F[2] = 0.0
+        return F
+
+    def yielding_open(arm, base, ramp_to, n_open: int):
+        """The synergy ramp of a put-down's opening (``ramp_to(j)`` sets step ``j`` of ``n_open``), the
+        palm yielding to the fingers' push (``ExecParams.release_yield_force``). Returns the
+        distance eased and yielded (m)."""
+        def palm_step(d):
+            q_now = base.copy()
+            q_now[robot.arm_index[arm]] = last_cmd[idx_key(arm)]
+            T_s = robot.kin.frame_pose(q_now, robot.palm_frame(arm))
+            T_s[:3, 3] += d
+            mv = robot.straight_line(arm, q_now, T_s, None, n=2)
+            if mv is not None:
+                run_arm(arm, mv, params.retreat_speed)
+            return mv is not None
+
+        # first the palm eases off until the table carries no more than the can's weight: the
+        # descent goes to contact and the position-controlled arm presses the can down (26 N,
+        # exp1; 73 N through the thumb, exp2 second put-down)
+        eased, W = 0.0, params.object_mass * 9.81
+        while eased < params.release_ease_max - 1e-9 and sum(
+                np.linalg.norm(c.force) for c in contacts_between(scene, "cylinder", "table")) > W:
+            if not palm_step(np.array([0.0, 0.0, params.release_ease_step])):
+                break
+            eased += params.release_ease_step
+        yielded, j = 0.0, 0
+        n_all = n_open + int(params.release_yield_extra / params.dt)
+        while j < n_all:
+            j += 1
+            if j <= n_open:
+                ramp_to(j)
+            step()
+            if nstep % 5 or yielded >= params.release_yield_max - 1e-9:
+                continue
+            F = finger_push(arm)
+            if np.linalg.norm(F) <= params.release_yield_force:
+                continue
+            if palm_step(params.release_yield_step * F / np.linalg.norm(F)):  # the ramp waits meanwhile
+                yielded += params.release_yield_step
+        for i in robot.arm_index[arm]:
+            joints[i].set_drive_velocity_target(0.0)
+        return eased + yielded
 
     def shifted_path(seg, k: int, d, max_shift: float, n_shift: int):
         """``seg.path`` moved by ``d`` (m, world) as straight palm lines (IK): a short shift
@@ -782,7 +864,15 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
             ordered = seg.kind == "open" and params.open_abduction_last
             if ordered:
                 drive.hold_abduction(eta0)
-            for j in range(1, n + 1):
+            if (seg.kind == "open" and params.release_yield_force > 0 and prev is not None and prev.kind == "descend"
+                    and prev.arm == seg.arm and idx_key(seg.arm) in last_cmd):
+                # a put-down: the palm yields to the opening fingers' push (``release_yield_force``)
+                yielded_by[k] = yielding_open(seg.arm, prev.path[-1],
+                                              lambda j: drive.apply(eta0 + (seg.eta - eta0) * j / n), n)
+                n_ramp = 0
+            else:
+                n_ramp = n
+            for j in range(1, n_ramp + 1):
                 drive.apply(eta0 + (seg.eta - eta0) * j / n)
                 step()
                 if debug and nstep % 25 == 0:
@@ -830,7 +920,7 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
         touch = sorted({c.a for c in contacts_between(scene, lambda n: n.endswith("_link") and "hand" in n, "cylinder")})
         seg_log.append({"segment": k, "kind": seg.kind, "arm": SIDES[seg.arm], "t": nstep * params.dt,
                         "lowered_m": lowered_by.get(k, 0.0), "approach_shifted_m": shifted.get(k, 0.0),
-                        "retreat_retries": released_retries.get(k, 0),
+                        "retreat_retries": released_retries.get(k, 0), "release_yield_m": yielded_by.get(k, 0.0),
                         "object_xyz": T_now[:3, 3].tolist(),
                         "deviation_m": (float(np.linalg.norm(T_now[:3, 3] - seg.T_obj_expected[:3, 3]))
                                         if seg.T_obj_expected is not None else None),
