@@ -280,17 +280,27 @@ class Results:
             "holding hand is placed through the database's measured in-hand pose; a hand that takes the can from "
             "the table shifts its approach onto the observed can, and a put-down goes on down until the can touches "
             "the table; before it goes down it is shifted by the can's observed offset in the hand (up to 2 cm off the "
-            "database's in-hand pose), so that the can lands on the target. What still moves the can: the release "
-            "on the table. The index and little fingers, free in the grasp, swing into the can's side as the synergy "
-            "goes down (their abduction returns while they are still curled) and pinch it with 7-8 N, and friction "
-            "keeps them curled, so the retreat drags or lifts the can (traced, exp1; exp2: the right thumb pressed on "
-            "the table). A short opening ramp and a small shake of the palm in its plane, the can pressed onto the "
-            "table, help in our runs, and a retreat that sees the can come up with the hand goes back down, shakes "
-            "and tries again (without it the pinched can was lifted and flung); still the release is chaotic: a few "
-            "mm of change moves the can by one to a few cm. "
+            "database's in-hand pose), so that the can lands on the target. What moved the can most was the release "
+            "on the table. The position-controlled arm ends the descent pressing the can onto the table (26 N, exp1), "
+            "and as the synergy goes down the free index and little fingers swing in and pinch the can's sides with "
+            "their abduction springs (about 4 N each, more than the can's weight at friction 1), so the retreat "
+            "lifted or tipped it (traced, exp1; exp2: the right thumb pushes the lying can down and sideways). The "
+            "opening of a put-down therefore yields: the palm first eases up until the table carries only the can's "
+            f"weight, then moves a few mm along the opening fingers' horizontal push whenever it exceeds "
+            f"{_release_yield_force()} N, the "
+            "synergy ramp waiting meanwhile (exp1: 1.0 cm instead of 9.0 cm, with the fixed scripts). A retreat that "
+            "sees the can come up with the hand still goes back down, shakes and tries again. The release stays "
+            "sensitive: a 0.1 s longer settling after the carry brings the can tilted 18 deg in the hand and the "
+            "opening tips it (10.6 cm). "
             "And the left side grasp of the lying can (a grasp the A.1 trial rated 0.05: it drifted 3-6 cm there "
             "too) pushes the can 3 cm as it closes and lets it slip on the lift.")
         return "\n\n".join(lines)
+
+
+def _release_yield_force() -> str:
+    from .execution import ExecParams
+
+    return f"{ExecParams().release_yield_force:g}"
 
 
 # ------------------------------------------------------------------------------------------
