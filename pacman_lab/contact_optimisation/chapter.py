@@ -281,7 +281,7 @@ def solve_and_analyse(task: str, params: Params, progress: bool = True) -> TaskR
     res, sim, em, series = _analyse(task, model, prob, sol, params)
     G = tk.GEOMETRY.get("disk_three" if task.startswith("disk_three") else
                         "disk_env" if task.startswith("disk_env") else task)
-    size = dict(sol.size, blocks=[list(b) for b in prob.layout.blocks])
+    size = dict(sol.size, blocks=[list(b) for b in prob.layout.blocks], condensed=bool(opt.condensed))
     if tk.TASKS[task].model == "penalty":
         size["u_blocks"] = {"a": 2 * model.n_fingers, "ln f_N": model.n_contacts, "sigma": model.n_contacts,
                             "funnel_slack": model.n_contacts}
@@ -526,8 +526,10 @@ def _count_note(t: TaskResult) -> str:
     blocks = " + ".join(f"{n} {b}" for b, n in s.get("blocks", []))
     ub = s.get("u_blocks")
     extra = f" (u = {' + '.join(f'{v} {k}' for k, v in ub.items())})" if ub else ""
+    solved = (f"; solved condensed (x_bar = (x_k + x_k+1)/2 substituted, Params.condense_midpoints): "
+              f"{s['n_condensed']} variables handed to IPOPT") if s.get("condensed") else ""
     return (f"{nw} per interval [{blocks}]{extra} x N = {s['n_total']}, minus {s['n_fixed']} fixed by the "
-            f"terminal conditions; x_0 is a parameter, not a variable")
+            f"terminal conditions; x_0 is a parameter, not a variable{solved}")
 
 
 def _claim_text(t: TaskResult) -> str:
