@@ -404,7 +404,10 @@ class ExecParams:
     solver_velocity_iterations: int = 2
     joint_speed: float = 0.8  # rad/s, arm joint speed along a path
     joint_accel: float = 0.4  # rad/s^2, arm joint acceleration (trapezoidal profile, ``time_scale``)
-    close_time: float = 1.5  # s of synergy ramp for a closure
+    # s of synergy ramp for a closure. A slower ramp on a pick from the table does not push the
+    # lying can less (measured, exp2 paper, without the turned approach: right pick 2.3 cm at 1.5
+    # s, 2.3 at 3 s, 2.4 at 5 s; left pick 4.9 / 5.2 / 6.0 cm): the push is geometric
+    close_time: float = 1.5
     # s of synergy ramp down for an opening. The release on the table is chaotic (the index and
     # little fingers swing into the can, see ``release_shake``): exp1's final error was 12.7 /
     # 3.7 / 12.5 / 42.5 cm at 0.02 / 0.3 / 0.6 / 1.5 s (fixed seed, measured); 0.3 s is the best seen
@@ -457,6 +460,22 @@ class ExecParams:
     release_retries: int = 2  # ... goes back down, shakes and tries again this many times
     regrasp_tol: float = 0.003  # m: an approach is shifted onto the observed object beyond this offset
     regrasp_max: float = 0.05  # m: ... and up to this one (beyond: the monitor's business)
+    # deg: the approach onto a lying can is also turned about the vertical by the can's observed
+    # yaw off the plan, between regrasp_yaw_min_deg and this (0: off, translation only; if the
+    # IK fails, 3/4, 1/2, 1/4 of the turn, then none). Measured, exp2 (paper): the first
+    # put-down leaves the can 2.0 cm / ~12 deg yawed; the left side grasp with the shift only
+    # pushed it off while closing and lost it on the lift (34.9 cm / 49 deg, monitor stop);
+    # turned by 4 deg: 35.8 cm (lost), 6: 3.9 cm / 48 deg (dropped in the carry), 8: 4.1 cm /
+    # 20 deg, 10: 3.5 / 22 (both complete), the full turn fails the IK (at 3/4: -8.8 deg,
+    # 4.4 cm / 18 deg, complete). Exp 1 (upright can: no turn) unchanged at 1.0 cm.
+    regrasp_yaw_max_deg: float = 30.0
+    regrasp_yaw_min_deg: float = 2.0
+    # deg: a put-down's descent is also turned about the vertical through the held lying can by
+    # its observed yaw off the plan, up to this (0: off). Measured, exp2 (paper, with the turned
+    # approach): the can held 11 deg off the plan is put down aligned (descent turned -10.4
+    # deg); final 3.7 cm / 11 deg instead of 4.4 cm / 18 deg (the rest: the release pushes the
+    # can 3.6 cm / 10 deg as the hand opens). Exp 1 unchanged (1.0 cm / 0 deg).
+    place_correct_yaw_max_deg: float = 30.0
     settle_time: float = 0.3  # s after each segment
     arm_stiffness: float = 3000.0  # N m / rad (position-controlled LWR)
     arm_damping: float = 150.0
@@ -628,6 +647,7 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
     events = []
     lowered_by: dict[int, float] = {}  # put-downs continued below the plan (segment -> m)
     shifted: dict[int, float] = {}  # approaches and put-downs moved onto the observed object (segment -> m)
+    turned: dict[int, float] = {}  # approaches and put-downs turned about the vertical by the lying can's yaw (segment -> rad)
     yielded_by: dict[int, float] = {}  # put-down openings during which the palm yielded (segment -> m)
     released_retries: dict[int, int] = {}  # guarded retreats that had to go back down (segment -> times)
     last_cmd: dict = {}  # arm -> last commanded joint targets
@@ -737,23 +757,49 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
             joints[i].set_drive_velocity_target(0.0)
         return eased + yielded
 
-    def shifted_path(seg, k: int, d, max_shift: float, n_shift: int):
+    def lying_yaw(a_from, a_to, max_deg: float) -> float:
+        """Turn (rad) about the vertical taking the horizontal axis direction ``a_from`` onto
+        ``a_to`` (the can is symmetric end over end: the smaller of the two angles), clipped to
+        ``max_deg``; 0 when off (``max_deg`` 0), below ``regrasp_yaw_min_deg`` or when either
+        axis is not lying (horizontal part below 0.7)."""
+        if max_deg <= 0 or np.linalg.norm(a_from) < 0.7 or np.linalg.norm(a_to) < 0.7:
+            return 0.0
+        yaw = float(np.arctan2(a_from[0] * a_to[1] - a_from[1] * a_to[0], a_from @ a_to))
+        yaw = (yaw + np.pi / 2) % np.pi - np.pi / 2
+        if abs(yaw) < np.deg2rad(params.regrasp_yaw_min_deg):
+            return 0.0
+        return float(np.clip(yaw, -np.deg2rad(max_deg), np.deg2rad(max_deg)))
+
+    def shifted_path(seg, k: int, d, max_shift: float, n_shift: int, yaw: float = 0.0, pivot=None):
         """``seg.path`` moved by ``d`` (m, world) as straight palm lines (IK): a short shift
         of ``n_shift`` points, then the segment's own line shifted; the plain path when the
-        offset is below ``regrasp_tol``, above ``max_shift`` or the IK fails. Records the
-        shift of segment ``k`` in ``shifted``."""
-        if not params.regrasp_tol < np.linalg.norm(d) < max_shift:
+        offset is below ``regrasp_tol``, above ``max_shift`` or the IK fails. With ``yaw``
+        (rad) the lines are also turned about the vertical through ``pivot``; if the IK fails
+        the turn is tried at 3/4, 1/2 and 1/4 of it, then none. Records the shift of segment
+        ``k`` in ``shifted`` (and the turn used in ``turned``)."""
+        if np.linalg.norm(d) >= max_shift or not (np.linalg.norm(d) > params.regrasp_tol or abs(yaw) > 1e-6):
             return seg.path
-        T_a = robot.kin.frame_pose(seg.path[0], robot.palm_frame(seg.arm))
-        T_b = robot.kin.frame_pose(seg.path[-1], robot.palm_frame(seg.arm))
-        T_a[:3, 3] += d
-        T_b[:3, 3] += d
-        shift = robot.straight_line(seg.arm, seg.path[0], T_a, None, n=n_shift)
-        line = robot.straight_line(seg.arm, shift[-1], T_b, None) if shift is not None else None
-        if line is None:
-            return seg.path
-        shifted[k] = float(np.linalg.norm(d))
-        return np.vstack([shift, line])
+        P_a = robot.kin.frame_pose(seg.path[0], robot.palm_frame(seg.arm))
+        P_b = robot.kin.frame_pose(seg.path[-1], robot.palm_frame(seg.arm))
+        for f in ((1.0, 0.75, 0.5, 0.25, 0.0) if abs(yaw) > 1e-6 else (0.0,)):
+            if f == 0.0 and np.linalg.norm(d) <= params.regrasp_tol:
+                break
+            T_a, T_b = P_a.copy(), P_b.copy()
+            if f > 0.0:  # about the vertical through ``pivot`` (the expected object centre)
+                c, s_ = np.cos(f * yaw), np.sin(f * yaw)
+                Rz = np.array([[c, -s_, 0.0], [s_, c, 0.0], [0.0, 0.0, 1.0]])
+                for T in (T_a, T_b):
+                    T[:3, :3] = Rz @ T[:3, :3]
+                    T[:3, 3] = pivot + Rz @ (T[:3, 3] - pivot)
+            T_a[:3, 3] += d
+            T_b[:3, 3] += d
+            shift = robot.straight_line(seg.arm, seg.path[0], T_a, None, n=n_shift if f == 0.0 else max(n_shift, 9))
+            line = robot.straight_line(seg.arm, shift[-1], T_b, None) if shift is not None else None
+            if line is not None:
+                shifted[k] = float(np.linalg.norm(d))
+                turned[k] = float(f * yaw)
+                return np.vstack([shift, line])
+        return seg.path
 
     for k, seg in enumerate(script.segments):
         if seg.path is not None:
@@ -803,7 +849,11 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
                 # (measured, exp2 left hand: 2.5 cm off after the release, pushed 7 cm). The
                 # approach line is shifted by the observed offset (straight palm lines, IK).
                 d = np.asarray(obj.get_pose().p, float) - seg.T_obj_expected[:3, 3]
-                run_path(shifted_path(seg, k, d, params.regrasp_max, 3))
+                # a lying can also turns about the vertical when released (measured, exp2: 12-14
+                # deg after the first put-down); the approach turns with it
+                yaw = lying_yaw(seg.T_obj_expected[:2, 2], _from_sapien_pose(obj.get_pose())[:2, 2],
+                                params.regrasp_yaw_max_deg)
+                run_path(shifted_path(seg, k, d, params.regrasp_max, 3, yaw, seg.T_obj_expected[:3, 3].copy()))
             elif seg.kind == "descend" and seg.holder == seg.arm and params.place_correct_max > 0:
                 # put the can down where the plan wants it, not where the in-hand offset takes it:
                 # it sits in the hand up to ~2 cm off the database's in-hand pose (measured, exp1
@@ -811,7 +861,9 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
                 # horizontally by the observed offset (straight palm lines, IK).
                 d = seg.T_obj_expected[:3, 3] - np.asarray(obj.get_pose().p, float)
                 d[2] = 0.0
-                run_path(shifted_path(seg, k, d, params.place_correct_max, 5))
+                yaw = lying_yaw(_from_sapien_pose(obj.get_pose())[:2, 2], seg.T_obj_expected[:2, 2],
+                                params.place_correct_yaw_max_deg)  # the can's in-hand yaw off the plan
+                run_path(shifted_path(seg, k, d, params.place_correct_max, 5, yaw, np.asarray(obj.get_pose().p, float)))
             elif seg.kind in ("lift", "retreat") and idx.tobytes() in last_cmd and \
                     np.max(np.abs(last_cmd[idx.tobytes()] - seg.path[0][idx])) > 1e-6:
                 # after a shifted approach: lift straight up from where the hand grasped (going
@@ -920,6 +972,7 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
         touch = sorted({c.a for c in contacts_between(scene, lambda n: n.endswith("_link") and "hand" in n, "cylinder")})
         seg_log.append({"segment": k, "kind": seg.kind, "arm": SIDES[seg.arm], "t": nstep * params.dt,
                         "lowered_m": lowered_by.get(k, 0.0), "approach_shifted_m": shifted.get(k, 0.0),
+                        "approach_turned_deg": float(np.rad2deg(turned.get(k, 0.0))),
                         "retreat_retries": released_retries.get(k, 0), "release_yield_m": yielded_by.get(k, 0.0),
                         "object_xyz": T_now[:3, 3].tolist(),
                         "deviation_m": (float(np.linalg.norm(T_now[:3, 3] - seg.T_obj_expected[:3, 3]))

@@ -68,6 +68,13 @@ def _translate_z(dz: float) -> np.ndarray:
 #   top:  7.5 dropped, 10.0 dropped, 12.0 and 14.0 stable (drift 0.4-1.2 cm, 4-5 links).
 # So the can sits in front of the proximal phalanges, as in a human power grasp; we take the
 # middle of each stable band.
+# A finer side scan (third session; drift over the 5 s trial, az 90, palm offset along the can's
+# axis, right hand, negative = away from the thumb): at axial 0, depth 12.0 / 13.0 / 13.5 cm
+# 3.8 / 2.4 / 2.5 cm; at -1 to -3 cm, depth 12.5-13.5 cm 1.2-2.1 cm; +2 cm 4-6.5 cm; depth 14
+# cm mostly dropped. Synthesising the least-drift side grasps (0.95-1.21 cm) made Exp 2 worse
+# (the right pick pushed the lying can 2.9 instead of 2.3 cm and the first put-down lost it:
+# 29.6 cm final against 3.7 cm): the harness holds the can upright with the hand-support
+# contact disabled, so its drift does not rank grasps of a can lying on a table. Kept at 12 cm.
 GRASP_DEPTH = {"side": 0.12, "top": 0.13}  # m
 
 
