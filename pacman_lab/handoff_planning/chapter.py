@@ -292,8 +292,12 @@ class Results:
             "sees the can come up with the hand still goes back down, shakes and tries again. The release stays "
             "sensitive: a 0.1 s longer settling after the carry brings the can tilted 18 deg in the hand and the "
             "opening tips it (10.6 cm). "
-            "And the left side grasp of the lying can (a grasp the A.1 trial rated 0.05: it drifted 3-6 cm there "
-            "too) pushes the can 3 cm as it closes and lets it slip on the lift.")
+            "In Exp 2 the first put-down leaves the lying can yawed by about 12 deg, and the left side grasp (a "
+            "grasp the A.1 trial rated 0.05: it drifted 3-6 cm there too), approached with a shift only, pushed it "
+            "off while closing and lost it on the lift (34.9 cm final). The approach now turns with the can's "
+            "observed yaw, and a put-down's descent turns the held lying can back onto the plan; Exp 2 then "
+            "completes. What remains is the last release: opening on the lying can pushes it about 3.6 cm and "
+            "turns it 10 deg.")
         return "\n\n".join(lines)
 
 
