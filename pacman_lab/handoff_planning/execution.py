@@ -443,6 +443,7 @@ class ExecParams:
     # stop; 29.9 cm / 53 deg without). 0: off (plain ramp).
     release_yield_force: float = 1.5
     release_yield_step: float = 0.004  # m
+    release_yield_every: int = 5  # control periods (dt) between two reads of the fingers' push: 20 ms
     release_yield_max: float = 0.04  # m
     release_ease_max: float = 0.02  # m the palm may rise first, in steps of ``release_ease_step`` (see ``yielding_open``)
     release_ease_step: float = 0.001  # m
@@ -746,7 +747,7 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
             if j <= n_open:
                 ramp_to(j)
             step()
-            if nstep % 5 or yielded >= params.release_yield_max - 1e-9:
+            if nstep % params.release_yield_every or yielded >= params.release_yield_max - 1e-9:
                 continue
             F = finger_push(arm)
             if np.linalg.norm(F) <= params.release_yield_force:
