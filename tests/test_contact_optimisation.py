@@ -288,3 +288,13 @@ def test_condensed_midpoints_are_the_same_nlp():
     sol = condensed.solve(require_success=False, homotopy=prob.homotopy[:1])
     Xs = np.c_[prob.w_init[prob.layout.slice("x")], sol.W[prob.layout.slice("x")]]
     assert np.allclose(sol.W[prob.layout.slice("xbar")], 0.5 * (Xs[:, :-1] + Xs[:, 1:]), atol=1e-12)
+
+
+def test_condense_midpoints_unknown_task_message():
+    from dataclasses import replace
+
+    from pacman_lab.contact_optimisation import chapter
+
+    p = replace(chapter.Params.fast(), condense_midpoints=("disk_thre",))
+    with pytest.raises(ValueError, match=r"Params.condense_midpoints names unknown tasks \['disk_thre'\]"):
+        chapter.solve_task("disk_env", 4, p)

@@ -129,6 +129,9 @@ def solve_task(task: str, N: int, params: Params, require_success: bool = False)
     the coarse N, its solution interpolated to N (``interpolate_guess``) and only the last homotopy
     stage solved at N; the coarse stages are kept in ``solution.stats`` (marked ``"N"``).
     """
+    unknown = sorted(set(params.condense_midpoints) - set(ALL_TASKS))
+    if unknown:
+        raise ValueError(f"Params.condense_midpoints names unknown tasks {unknown}; tasks: {list(ALL_TASKS)}")
     Nc = dict(params.coarse_N).get(task, 0)
     kw = dict(graph=params.graph, linear_solver=params.linear_solver, max_iter=params.max_iter, tol=params.tol)
     at_N = dict(kw, condense=task in params.condense_midpoints)  # the solve at the task's N

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
+from scipy.sparse import csc_matrix
 
 OK_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 ACCEPTABLE_TOL = 1e-4  # IPOPT's acceptable_tol: "Solved_To_Acceptable_Level" certifies this, not tol
@@ -231,8 +232,6 @@ class TrajectoryOptimiser:
                     c[jm] = 0.5 * prob.w_init[jx] / S[jm]  # x_0
                 else:
                     rows.append(k * nw + jm); cols.append((k - 1) * nr + pos[jx]); vals.append(f)  # x_k
-        from scipy.sparse import csc_matrix
-
         A = csc_matrix((vals, (rows, cols)), shape=(nw * N, nr * N))
         self._A_np, self._c = A, c
         self._A = ca.DM(ca.Sparsity(A.shape[0], A.shape[1], A.indptr.tolist(), A.indices.tolist()), A.data.tolist())
