@@ -6,8 +6,9 @@ Measures, in one run:
   a core of its own: the machine is shared), target >= 10x;
 * the share of the trial's wall time spent inside ``scene.step()`` (PhysX), target >= 80 %;
 * trials per minute over 2 worker processes with the batch runner;
-* for the design record, the same postures with a coarse step (dt 1/200, 6 iterations):
-  faster, but it loses grasps (compare the statuses).
+* for the design record, the same postures under the former setting (twin SR joints, no
+  armature, dt 1/500, 20 iterations; ``PhysicsParams`` says why it was left) and a coarse
+  step (dt 1/200, 6 iterations; faster, but it loses grasps): compare the statuses.
 
 Writes ``benchmarks/results/softhand_grasping.json``. Usage:
 ``python benchmarks/bench_softhand_grasping.py [--object cup] [--batch 8]``.
@@ -64,6 +65,8 @@ def main() -> dict:
     # postures that do not start interpenetrating (those stop after one step)
     runnable = [T for T in poses if simulate_grasp(om, T, ph.with_(phase1=0.01, phase2=0.0)).status != "interpenetration"]
     chosen = one(ph, runnable[: args.repeats])
+    former = one(ph.with_(sr_joints="twin", joint_armature=0.0, dt=1 / 500, solver_position_iterations=20),
+                 runnable[: args.repeats])
     coarse = one(ph.with_(dt=1 / 200, solver_position_iterations=6, solver_velocity_iterations=1),
                  runnable[: args.repeats])
 
@@ -77,6 +80,7 @@ def main() -> dict:
         "object": args.object, "object_parts": len(om.parts), "object_source": om.source,
         "physics": ph.to_dict(),
         "one_core_chosen_settings": chosen,
+        "one_core_former_twin_dt500_it20_same_postures": former,
         "one_core_coarse_dt200_it6_same_postures": coarse,
         "two_workers": {"trials": len(recs), "wall_s": wall2, "trials_per_min": 60 * len(recs) / wall2,
                         "failed": sum(r["status"] != "ok" for r in recs)},

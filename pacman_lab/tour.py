@@ -135,7 +135,7 @@ class Results:
     seconds: dict[str, float] = field(default_factory=dict)
 
     def to_dict(self) -> dict:
-        c = {k: v for k, v in self.closure.items() if k not in ("t", "q", "q_full")}
+        c = {k: v for k, v in self.closure.items() if k not in ("t", "q", "q_full", "q_twin")}
         return {"objects": self.objects, "fk": self.fk, "closure": c, "seconds": self.seconds}
 
     def comparisons(self) -> list[Comparison]:
@@ -169,7 +169,7 @@ class Results:
         out = {f"fk agrees to {self.params.fk_tolerance:g} m: {f['robot']}":
                f["max_position_error_m"] <= self.params.fk_tolerance for f in self.fk}
         out["free closure reaches q* within 2 %"] = self.closure["max_rel_error"] <= self.params.closure_tolerance
-        out["twin SR joints stay equal (< 1e-3 rad)"] = self.closure["twin_residual"] < 1e-3
+        out["twin SR joints stay equal in the twin model's free closure (< 1e-3 rad)"] = self.closure["twin_residual"] < 1e-3
         out["every object has mass and collision parts"] = all(o["mass"] > 0 and o["parts"] > 0 for o in self.objects)
         return out
 
@@ -186,13 +186,14 @@ class Results:
 
 
 def _closure(params: Params) -> dict:
-    from .robots.softhand import SoftHand
     from .softhand_grasping.physics import PhysicsParams
-    from .softhand_grasping.trial import free_closure
+    from .softhand_grasping.trial import free_closure, hand_model
 
     physics = PhysicsParams()
-    hand = SoftHand("right")
+    hand = hand_model(physics.sr_joints)
     t, q, q_full = free_closure(physics, duration=params.free_closure_s)
+    # the twin SR-joint model (Vito's hands) closes too, for its halves' residual
+    _, _, q_twin = free_closure(physics.with_(sr_joints="twin"), duration=params.free_closure_s)
     eta = physics.eta(params.free_closure_s)
     q_star = hand.steady_state(eta)
     flex = hand.flex_mask
@@ -207,7 +208,7 @@ def _closure(params: Params) -> dict:
         settle = float(t[bad[-1] + 1])
     return {"t": t, "q": q, "q_star": q_star, "primary_names": list(hand.primary_names), "eta": float(eta),
             "max_rel_error": float(rel[-1].max()), "settle_time_s": settle, "q_full": q_full,
-            "twin_residual": hand.twin_residual(q_full)}
+            "twin_residual": hand_model("twin").twin_residual(q_twin), "q_twin": q_twin}
 
 
 def run(params: Params, out: Path | None = None, progress: bool = True) -> Results:
@@ -242,7 +243,7 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> Resul
     secs["free_closure"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
-    scenes["softhand_closed"] = _articulation_scene("softhand_right", closure["q_full"], "SoftHand, closed")
+    scenes["softhand_closed"] = _articulation_scene("softhand_right", closure["q_twin"], "SoftHand, closed")
     scenes["lwr"] = _articulation_scene("lwr", np.deg2rad([30, 45, 0, -60, 0, 45, 0]), "KUKA LWR 4+")
     scenes["vito"] = vito_scene()
     scenes["dlr_hit"] = _articulation_scene("dlr_hit", dlr_posture(), "DLR-HIT-II-like hand")

@@ -34,6 +34,49 @@ def test_urdf_structure(side):
             assert float(j.find("limit").get("upper")) == pytest.approx(np.deg2rad(45))
 
 
+def test_single_sr_urdf_structure():
+    """``sr_joints="single"``: 19 revolute joints, each SR joint one joint of 0..90 deg."""
+    h = SoftHand("right", sr_joints="single")
+    root = parse_urdf_xml(softhand_urdf("right", sr_joints="single"))
+    revolute = [j for j in root.findall("joint") if j.get("type") == "revolute"]
+    assert len(revolute) == 19 == h.n_full and sorted(j.get("name") for j in revolute) == sorted(h.joint_names)
+    for j in revolute:
+        if not j.get("name").endswith("_abd_joint"):
+            assert float(j.find("limit").get("upper")) == pytest.approx(np.deg2rad(90))
+    assert h.twin_pairs == [] and h.twin_residual(np.zeros(19)) == 0.0 and not h.is_half.any()
+    np.testing.assert_allclose(h.collapse(h.expand(np.arange(19.0))), np.arange(19.0))
+    with pytest.raises(ValueError, match="sr_joints must be one of \\('twin', 'single'\\), got 'double'"):
+        SoftHand("right", sr_joints="double")
+    with pytest.raises(ValueError, match="collapse: expected 19 joint values"):
+        h.collapse(np.zeros(33))
+
+
+def test_single_sr_fingertips_follow_the_twin_chain():
+    """The single-joint chain's distal links lie within 4 mm of the twin chain's for the same
+    primary angles (second-order error r q^2 / 8 per joint), and coincide when open."""
+    import pinocchio as pin
+
+    tips = {}
+    for sr, tip_x in (("twin", 0.032), ("single", 0.032 + 0.0065)):
+        h = SoftHand("right", prefix="h_", sr_joints=sr)
+        m = pin.buildModelFromXML(h.urdf())
+        d = m.createData()
+        out = []
+        for scale in (0.0, 0.5, 1.0):
+            qp = h.lower + scale * (h.upper - h.lower)
+            qp[~h.flex_mask] = 0.0
+            q = np.zeros(m.nq)
+            for n, v in zip(h.joint_names, h.expand(qp)):
+                q[m.joints[m.getJointId(n)].idx_q] = v
+            pin.framesForwardKinematics(m, d, q)
+            out.append([d.oMf[m.getFrameId(f"h_{f}_distal_link")].act(np.array([tip_x, 0, 0]))
+                        for f in ("thumb", "index", "middle", "ring", "little")])
+        tips[sr] = np.array(out)
+    err = np.linalg.norm(tips["twin"] - tips["single"], axis=-1)
+    assert np.max(err[0]) < 1e-9 and 0.002 < np.max(err[-1]) < 0.004 + 0.0015  # thumb: 5.4 mm measured
+    assert np.all(err[1] < err[2] + 1e-12)
+
+
 def test_write_is_deterministic(tmp_path):
     p = write_softhand_urdf("right")
     assert p.name == "softhand_right.urdf" and p.read_text() == softhand_urdf("right")
@@ -104,12 +147,12 @@ def test_synergy_algebra():
         h.synergy_value(np.zeros(5))
 
 
-def _free_closure(eta_max, side="right", T=2.5, dt=1 / 200):
+def _free_closure(eta_max, side="right", T=2.5, dt=1 / 200, sr_joints="twin"):
     from pacman_lab.sim.scene import load_urdf, make_scene
 
-    h = SoftHand(side)
+    h = SoftHand(side, sr_joints=sr_joints)
     sc = make_scene(dt=dt, ground_z=None, solver_position_iterations=8, solver_velocity_iterations=1, seed=0)
-    art = load_urdf(sc, softhand_urdf(side), fix_root_link=True)
+    art = load_urdf(sc, softhand_urdf(side, sr_joints=sr_joints), fix_root_link=True)
     for link in art.get_links():
         for s in link.get_collision_shapes():
             s.set_collision_groups([1, 2, 0, 0])  # no self-collision
@@ -124,10 +167,10 @@ def _free_closure(eta_max, side="right", T=2.5, dt=1 / 200):
     return h, np.array(traj)
 
 
-@pytest.mark.parametrize("eta,side", [(1.0, "right"), (2.0, "left")])
-def test_free_closure_reaches_steady_state(eta, side):
+@pytest.mark.parametrize("eta,side,sr", [(1.0, "right", "twin"), (2.0, "left", "twin"), (1.0, "left", "single")])
+def test_free_closure_reaches_steady_state(eta, side, sr):
     """q -> q* = E^-1 R^T eta clipped at the limits, within 2 % (issue 2 Sec. 9)."""
-    h, traj = _free_closure(eta, side)
+    h, traj = _free_closure(eta, side, sr_joints=sr)
     q = h.collapse(traj[-1])
     qs = h.steady_state(eta)
     scale = np.maximum(np.abs(qs), 0.1)

@@ -222,10 +222,37 @@ def test_fidelity_summary_reads_the_benchmark(monkeypatch, tmp_path):
 
     monkeypatch.setattr(paths, "REPO_ROOT", tmp_path)
     assert fidelity_summary() is None
-    rows = {"reference dt 1/1000, 30 it": {"stable": 11, "postures": 24, "agreement_with_reference": 1.0},
-            "chosen dt 1/500, 20 it": {"stable": 5, "postures": 24, "agreement_with_reference": 0.75}}
+    ref, chosen, former = "reference: a", "chosen: b", "former: c"
+    rows = {ref: {"stable": 14, "postures": 24, "sim_to_cpu": 2.5, "agreement": {ref: 1.0}},
+            chosen: {"stable": 15, "postures": 24, "sim_to_cpu": 12.5, "agreement": {ref: 0.875}},
+            former: {"stable": 5, "postures": 24, "sim_to_cpu": 3.9, "agreement": {ref: 0.5}}}
     f = tmp_path / "benchmarks" / "results" / "softhand_fidelity.json"
     f.parent.mkdir(parents=True)
-    f.write_text(json.dumps({"settings": list(rows), "objects": {"cup": {"rows": rows}}}))
+    f.write_text(json.dumps({"settings": list(rows), "references": [ref], "objects": {"cup": {"rows": rows}}}))
     s = fidelity_summary()
-    assert "cup: 11/24 stable with dt 1/1000, 30 it, 5/24 with our dt 1/500, 20 it (outcome agreement 75 %)" in s
+    assert ("cup: 15/24 stable at our setting (12.5x real time per core), 14/24 at 1/1000 s and 30 iterations "
+            "(outcome agreement 88 %), 5/24 with the former twin-joint setting (3.9x)") in s
+
+
+def test_physics_params_reject_bad_model_names():
+    with pytest.raises(ValueError, match="PhysicsParams.sr_joints must be 'single' or 'twin', got 'triple'"):
+        PhysicsParams(sr_joints="triple")
+    with pytest.raises(ValueError, match="PhysicsParams.speed_window must be >= 0 s, got -1"):
+        PhysicsParams(speed_window=-1)
+
+
+def test_object_speed_is_measured_from_displacement(cylinder):
+    """The stability test's speed is the centre of mass's displacement over ``speed_window``;
+    ``speed_window = 0`` falls back to the solver's body velocity (kept for the handoff
+    chapter), which TGS biases by its position correction on a pressed object."""
+    from pacman_lab.softhand_grasping.trial import simulate_grasp
+
+    ph = PhysicsParams(phase1=2.0, phase2=0.5, ramp=1.0)
+    a = simulate_grasp(cylinder, _side_pose(), ph)
+    b = simulate_grasp(cylinder, _side_pose(), ph.with_(speed_window=0.0))
+    assert a.object_pose_final == b.object_pose_final  # the measurement does not touch the physics
+    assert b.object_speed == b.object_speed_physx == a.object_speed_physx
+    assert a.status == "stable" and a.object_speed < ph.speed_tol
+    fell = simulate_grasp(cylinder, _side_pose(gap=0.105), ph)
+    # free fall over the last 0.1 s of phase 2, from rest 0.5 s earlier: ~4.4 m/s
+    assert fell.object_speed > 3.0

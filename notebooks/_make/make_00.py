@@ -56,8 +56,11 @@ show_html(results.scenes()["objects"])
 
 One motor drives all 19 primary joints through the synergy R (eq. 1, s = R q); each joint is
 pulled back by its elasticity E (eq. 2, tau = R^T eta - E q). Without an object the hand closes
-to q* = E^-1 R^T eta, clipped at the joint limits. Each soft-rolling joint is two revolute
-joints with the same multiplier; their difference is the twin residual.
+to q* = E^-1 R^T eta, clipped at the joint limits. The closure below is the grasp trials'
+hand, one revolute joint per soft-rolling joint. Vito's hands (chapter 1.2.6) keep the
+two-joint model of the paper's ADAMS hand, each soft-rolling joint as two revolute joints
+with the same multiplier; their difference in its free closure is the twin residual
+(`PhysicsParams.sr_joints` explains the choice).
 """),
     code("""
 figs = notebook_figures(results)

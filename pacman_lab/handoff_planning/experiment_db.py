@@ -62,7 +62,7 @@ def _translate_z(dz: float) -> np.ndarray:
 # builders.PALM_DEPTH (7.5 cm, "near the knuckles") puts the axis 2 cm *behind* the finger
 # bases (z 9.4-10.1 cm in MODEL-FACTS): closing fingers then meet the can with their tips
 # only and push it over. Measured with the A.1 harness (7 x 16 cm, 0.25 kg cylinder, palm
-# 5 mm off, default PhysicsParams), status at depth d:
+# 5 mm off, synthesis_physics()), status at depth d:
 #   side: 7.5 ejected (tipped), 9.0 ejected, 10.5 ejected, 11.0-13.0 stable (drift 3.6-5.8
 #         cm while the fingers settle, synergy 10.9-11.6, 5 links touching), 14.0 dropped;
 #   top:  7.5 dropped, 10.0 dropped, 12.0 and 14.0 stable (drift 0.4-1.2 cm, 4-5 links).
@@ -102,8 +102,22 @@ class SynthesisResult:
     wall_time: float
 
 
+def synthesis_physics():
+    """The A.1 harness settings the experiment database's grasps are synthesised with.
+
+    Vito's hands are the twin SR-joint SoftHand (33 joints), so a grasp is synthesised on that
+    model, with the settings the handoff experiments were tuned on: no armature, dt 1/500 s,
+    20 iterations and the solver's body velocity for the stability test. A.1's own defaults
+    (single SR joints, armature, 1/250 s) changed after that; see ``PhysicsParams``."""
+    from pacman_lab.softhand_grasping.physics import PhysicsParams
+
+    return PhysicsParams(sr_joints="twin", joint_armature=0.0, dt=1.0 / 500.0, solver_position_iterations=20,
+                         speed_window=0.0)
+
+
 def synthesise_grasp(kind: str, azimuth: float, physics=None) -> SynthesisResult:
-    """One simulated grasp trial (A.1 harness) for a candidate palm pose.
+    """One simulated grasp trial (A.1 harness) for a candidate palm pose (``physics``: a
+    ``PhysicsParams``, default :func:`synthesis_physics`).
 
     The harness's object rests on a support at its base; a ``bottom`` grasp (palm under the
     bottom face) is therefore simulated as the ``top`` grasp of the cylinder turned end over
@@ -114,7 +128,7 @@ def synthesise_grasp(kind: str, azimuth: float, physics=None) -> SynthesisResult
     sim_kind = "top" if kind == "bottom" else kind
     T_palm = builders.hand_grasp_pose(sim_kind, azimuth) @ _depth_shift(sim_kind)  # object-centre frame
     base = _translate_z(CYLINDER_HEIGHT / 2)  # centre frame in the harness's base frame
-    out = simulate_grasp(cylinder_object_model(), base @ T_palm @ GRASP_FRAME_IN_PALM, physics)
+    out = simulate_grasp(cylinder_object_model(), base @ T_palm @ GRASP_FRAME_IN_PALM, physics or synthesis_physics())
     T_obj = (np.asarray(out.object_pose_final, float) if out.object_pose_final else np.eye(4)) @ base
     T_obj_in_palm = np.linalg.inv(base @ T_palm) @ T_obj
     if kind == "bottom":

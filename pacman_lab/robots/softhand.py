@@ -20,6 +20,9 @@ Kinematics (right hand; the left hand mirrors y and the rpy signs, and its abduc
   The knuckle-to-inner offset (17 mm, half the 34 mm knuckle) is our estimate: MODEL-FACTS
   gives the knuckle's size but not that offset.
 * 19 primary joints (5 abduction + 14 flex) -> 33 finger joints in the articulation.
+  ``sr_joints="single"`` (``SoftHand``, the URDF writers) makes each SR joint one revolute
+  joint of 0..90 deg midway between the two axes instead: 19 joints, no virtual links (the
+  A.1 trial's default, see ``softhand_grasping.physics.PhysicsParams``; Vito keeps the twins).
 * Masses: palm 0.228 kg, knuckle 0.009, phalanx 0.005 (split evenly between the virtual link
   and the real one), fingertip 0.010 (the real values, a tenth of the source's).
 
@@ -161,8 +164,53 @@ def _primary_specs(side: str):
     return out
 
 
+SR_JOINTS = ("twin", "single")
+
+
+def _check_sr_joints(sr_joints: str) -> None:
+    if sr_joints not in SR_JOINTS:
+        raise ValueError(f"SoftHand sr_joints must be one of {SR_JOINTS}, got {sr_joints!r}")
+
+
+def _single_sr(b: URDFBuilder, f: str, k: str, parent: str, jxyz, jrpy, last: bool) -> str:
+    """One SR joint as a single revolute joint (``sr_joints="single"``) and its link.
+
+    The joint sits midway between where the twin model's two halves are (6.5 mm past the first)
+    and takes the whole range (0..90 deg). Its link spans the twin's virtual link, real link
+    and offset to the next pair (the 22 mm phalanx pitch, or the virtual link plus the 32 mm
+    tip) and carries both masses. Closed by q, the distal link lies r q^2 / 8 (r = 13 mm) from
+    the twin's to second order, 3.8 mm at full flexion of one joint; the fingertips of the
+    fully closed hand lie 3.8 mm (the thumb 5.4 mm) from the twin's. The chain has 19 joints
+    instead of 33. ``jxyz``/``jrpy``: the twin's first-half joint origin in ``parent``, with
+    ``parent`` a twin-model link (knuckle) or, after the first joint, a single-model link whose
+    frame is at its own joint (then ``jxyz`` is replaced by the 22 mm pitch)."""
+    import scipy.spatial.transform as sst
+
+    h = _SR_HALF_GAP / 2
+    if parent.endswith("knuckle_link"):
+        xyz = np.asarray(jxyz, float) + sst.Rotation.from_euler("xyz", jrpy).apply([h, 0.0, 0.0])
+        xyz, rpy = tuple(float(v) for v in xyz), jrpy
+    else:
+        xyz, rpy = (_SR_HALF_GAP + _SR_TO_NEXT, 0.0, 0.0), (0.0, 0.0, 0.0)
+    real = f"{f}_{'distal' if last else k}_link"
+    if last:
+        length, thick, mass = _SR_HALF_GAP + _TIP_LEN, 0.019, _M_TIP + _M_PHALANX / 2
+    else:
+        length, thick, mass = _SR_HALF_GAP + _SR_TO_NEXT, _PHALANX_T, _M_PHALANX
+    size = (length, _FINGER_W, thick)
+    cx = length / 2 - h  # the link starts half a gap behind its joint
+    cols = [Box(size, xyz=(cx, 0.0, 0.0))]
+    if last:
+        cols.append(Sphere(_FINGER_W / 2, xyz=(length - h, 0.0, 0.0)))
+    inert = tuple(max(i, 2e-8) for i in box_inertia(mass, size))
+    b.link(real, mass=mass, inertia=inert, com=(cx, 0.0, 0.0), collisions=cols)
+    b.revolute(f"{f}_{k}_joint", parent, real, xyz=xyz, rpy=rpy, axis=(0, -1, 0),
+               lower=0.0, upper=2 * _HALF_LIM, effort=_EFFORT, velocity=_VEL)
+    return real
+
+
 def softhand_urdf_fragment(side: str, prefix: str, parent_link: str, origin_xyz=(0.0, 0.0, 0.0),
-                           origin_rpy=(0.0, 0.0, 0.0), mimic: bool = False) -> str:
+                           origin_rpy=(0.0, 0.0, 0.0), mimic: bool = False, sr_joints: str = "twin") -> str:
     """``<link>``/``<joint>`` elements of one SoftHand hanging from ``parent_link``.
 
     The mount (coupler, clamp, base) is the link ``{prefix}mount_link``, attached by the fixed
@@ -175,6 +223,7 @@ def softhand_urdf_fragment(side: str, prefix: str, parent_link: str, origin_xyz=
     light links, so the default is off and :class:`SynergyDrive` couples the halves instead.
     """
     sgn = _side_sign(side)
+    _check_sr_joints(sr_joints)
     b = URDFBuilder(prefix=prefix, external_links={parent_link})
     # mount: coupler + clamp + base in one link (frame = flange)
     b.link(
@@ -214,6 +263,9 @@ def softhand_urdf_fragment(side: str, prefix: str, parent_link: str, origin_xyz=
                 jxyz, jrpy = (knuckle_len, 0.0, 0.0), (0.0, 0.0, 0.0)
             else:
                 jxyz, jrpy = (_SR_TO_NEXT, 0.0, 0.0), (0.0, 0.0, 0.0)
+            if sr_joints == "single":
+                parent = _single_sr(b, f, k, parent, jxyz, jrpy, last=i == len(flex) - 1)
+                continue
             virt = f"{f}_{k}_virtual_link"
             _segment(b, virt, _SR_HALF_GAP, _M_PHALANX / 2)
             b.revolute(f"{f}_{k}_a_joint", parent, virt, xyz=jxyz, rpy=jrpy, axis=(0, -1, 0),
@@ -231,14 +283,14 @@ def softhand_urdf_fragment(side: str, prefix: str, parent_link: str, origin_xyz=
     return b.fragment()
 
 
-def softhand_urdf(side: str = "right", prefix: str | None = None, mimic: bool = False) -> str:
+def softhand_urdf(side: str = "right", prefix: str | None = None, mimic: bool = False, sr_joints: str = "twin") -> str:
     """A complete ``<robot name="softhand_<side>">`` whose root link ``{prefix}root_link`` plays the
     role of the LWR flange (prefix defaults to ``"<side>_hand_"``)."""
     _side_sign(side)
     p = f"{side}_hand_" if prefix is None else prefix
     b = URDFBuilder(prefix=p)
     b.link("root_link", mass=0.01, inertia=sphere_inertia(0.01, 0.01))
-    frag = softhand_urdf_fragment(side, p, f"{p}root_link", mimic=mimic)
+    frag = softhand_urdf_fragment(side, p, f"{p}root_link", mimic=mimic, sr_joints=sr_joints)
     return robot_xml(f"softhand_{side}", b.fragment(), frag)
 
 
@@ -266,9 +318,11 @@ class SoftHand:
 
     side: str = "right"
     prefix: str | None = None
+    sr_joints: str = "twin"
 
     def __post_init__(self):
         _side_sign(self.side)
+        _check_sr_joints(self.sr_joints)
         if self.prefix is None:
             object.__setattr__(self, "prefix", f"{self.side}_hand_")
 
@@ -291,11 +345,14 @@ class SoftHand:
         ``inner_a``, the 5 ``inner_b``, ... (the thumb's outer pair sits at the depth of the
         long fingers' middle pair). Code that talks to SAPIEN still matches joints by name."""
         rows = []
+        single = self.sr_joints == "single"
         for i, (name, f, kind, *_) in enumerate(self._specs):
             depth0 = {"abd": 0, "inner": 1, "middle": 3, "outer": 5}[kind]
             if f == "thumb" and kind == "outer":
                 depth0 = 3
-            if kind == "abd":
+            if single:  # one joint per SR: depth 0..3 (the thumb's outer at 2)
+                rows.append((f"{self.prefix}{f}_{kind}_joint", i, (depth0 + 1) // 2, FINGERS.index(f)))
+            elif kind == "abd":
                 rows.append((f"{self.prefix}{f}_abd_joint", i, 0, FINGERS.index(f)))
             else:
                 rows.append((f"{self.prefix}{f}_{kind}_a_joint", i, depth0, FINGERS.index(f)))
@@ -305,8 +362,14 @@ class SoftHand:
 
     @cached_property
     def joint_names(self) -> list[str]:
-        """The 33 finger joints, articulation order (checked against SAPIEN in the tests)."""
+        """The 33 finger joints (19 with ``sr_joints="single"``), articulation order (checked
+        against SAPIEN in the tests)."""
         return [r[0] for r in self._joints]
+
+    @property
+    def n_full(self) -> int:
+        """Joints in the articulation: 33 (twin SR joints) or 19 (single)."""
+        return len(self._joints)
 
     @cached_property
     def primary_of(self) -> np.ndarray:
@@ -315,14 +378,14 @@ class SoftHand:
 
     @cached_property
     def _collapse_matrix(self) -> np.ndarray:
-        P = np.zeros((33, 19))
-        P[np.arange(33), self.primary_of] = 1.0
+        P = np.zeros((self.n_full, 19))
+        P[np.arange(self.n_full), self.primary_of] = 1.0
         return P
 
     @cached_property
     def is_half(self) -> np.ndarray:
         """True for the joints that are one half of an SR joint (33,)."""
-        return np.array([not n.endswith("_abd_joint") for n in self.joint_names])
+        return np.array([n.endswith(("_a_joint", "_b_joint")) for n in self.joint_names])
 
     @cached_property
     def twin_pairs(self) -> list[tuple[int, int]]:
@@ -378,8 +441,8 @@ class SoftHand:
     def collapse(self, q_full) -> np.ndarray:
         """33 joint angles -> 19 primary angles (an SR joint's angle is the sum of its halves)."""
         q = np.asarray(q_full, float)
-        if q.shape[-1] != 33:
-            raise ValueError(f"collapse: expected 33 joint values, got shape {q.shape}")
+        if q.shape[-1] != self.n_full:
+            raise ValueError(f"collapse: expected {self.n_full} joint values, got shape {q.shape}")
         return q @ self._collapse_matrix
 
     def expand(self, q_primary) -> np.ndarray:
@@ -390,8 +453,11 @@ class SoftHand:
         return q[..., self.primary_of] * np.where(self.is_half, 0.5, 1.0)
 
     def twin_residual(self, q_full) -> float:
-        """max |q_a - q_b| over the 14 SR joints (rad), for one or a stack of 33-vectors."""
+        """max |q_a - q_b| over the 14 SR joints (rad), for one or a stack of 33-vectors; 0 for
+        the single-joint model, which has no halves."""
         q = np.asarray(q_full, float)
+        if not self.twin_pairs:
+            return 0.0
         a = [i for i, _ in self.twin_pairs]
         b = [j for _, j in self.twin_pairs]
         return float(np.max(np.abs(q[..., a] - q[..., b])))
@@ -400,11 +466,11 @@ class SoftHand:
     def synergy_value(self, q) -> float | np.ndarray:
         """s = R q (eq. 1); ``q`` is 19 primary or 33 full angles (same result)."""
         q = np.asarray(q, float)
-        if q.shape[-1] == 33:
+        if q.shape[-1] == self.n_full:
             return q @ self.R_full
         if q.shape[-1] == 19:
             return q @ self.R
-        raise ValueError(f"synergy_value: q must have 19 or 33 entries, got shape {q.shape}")
+        raise ValueError(f"synergy_value: q must have 19 or {self.n_full} entries, got shape {q.shape}")
 
     def synergy_torques(self, eta: float, q) -> np.ndarray:
         """tau = R^T eta - E q (eq. 2). For a 33-vector: tau_j = R_j eta - k_j q_j with the
@@ -412,9 +478,9 @@ class SoftHand:
         q = np.asarray(q, float)
         if q.shape[-1] == 19:
             return self.R * float(eta) - self.E * q
-        if q.shape[-1] == 33:
+        if q.shape[-1] == self.n_full:
             return self.R_full * float(eta) - self.stiffness_full * q
-        raise ValueError(f"synergy_torques: q must have 19 or 33 entries, got shape {q.shape}")
+        raise ValueError(f"synergy_torques: q must have 19 or {self.n_full} entries, got shape {q.shape}")
 
     def steady_state(self, eta: float) -> np.ndarray:
         """q* = E^-1 R^T eta clipped to the joint limits (19 primaries), the free-closure rest."""
@@ -428,7 +494,7 @@ class SoftHand:
 
     # ---- URDF
     def urdf(self) -> str:
-        return softhand_urdf(self.side, self.prefix)
+        return softhand_urdf(self.side, self.prefix, sr_joints=self.sr_joints)
 
     def link_name(self, short: str) -> str:
         return f"{self.prefix}{short}"
@@ -465,7 +531,8 @@ class SynergyDrive:
             j.set_drive_target(0.0)
         self.eta = None
         self._abd_eta = None  # abduction held at this eta (``hold_abduction``); None: follows eta
-        self.coupling = float(coupling_stiffness)
+        # the single-joint model has no halves to couple
+        self.coupling = float(coupling_stiffness) if hand.twin_pairs else 0.0
         self._ia = np.array([i for i, _ in hand.twin_pairs], dtype=int)
         self._ib = np.array([j for _, j in hand.twin_pairs], dtype=int)
         self.coupling_every = max(1, int(coupling_every))

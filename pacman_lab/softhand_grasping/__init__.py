@@ -168,12 +168,13 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> "Resu
                     cloud_inputs.append(_trial_input(obj, T, ph, stage="cloud", point=int(j), rot=k, cloud=int(i)))
     clouds = _batch(cloud_inputs, out, "a1_clouds", params, progress)
 
-    t, q, q33 = free_closure(ph)
-    from .trial import HAND
+    t, q, q_full = free_closure(ph)
+    from .trial import hand_model
 
-    fc = {"t": t.tolist(), "q": q.tolist(), "q_star": HAND.steady_state(ph.eta_max).tolist(),
-          "q_final_full": q33.tolist(), "primary_names": HAND.primary_names,
-          "twin_residual": HAND.twin_residual(q33)}
+    hand = hand_model(ph.sr_joints)
+    fc = {"t": t.tolist(), "q": q.tolist(), "q_star": hand.steady_state(ph.eta_max).tolist(),
+          "q_final_full": q_full.tolist(), "primary_names": hand.primary_names,
+          "twin_residual": hand.twin_residual(q_full)}
     meshes_out = {o: {"points": m["points"].tolist(), "normals": m["normals"].tolist(), "chosen": m["chosen"].tolist(),
                       "source": m["source"], "is_stand_in": m["is_stand_in"], "mass": m["mass"],
                       "n_parts": m["n_parts"]} for o, m in meshes.items()}
@@ -406,8 +407,6 @@ class Results:
         return {"stable_grasps": html} if html else {}
 
     def checks(self, mode: str) -> dict:
-        from .trial import HAND
-
         fc = self.free_closure
         q, qs = np.asarray(fc["q"][-1]), np.asarray(fc["q_star"])
         t1 = self.table1()
@@ -470,8 +469,20 @@ class Results:
             "'fingers only' column omits the palm link, as the paper did"
             + (f"; on average the palm carries {100 * np.mean(share):.0f} % of the contact force magnitude in our stable grasps."
                if share else "."))
+        ph = self.params.physics
+        if ph.sr_joints == "single":
+            lines.append(
+                "- **Soft-rolling joints.** Our hand closes each soft-rolling joint of the SoftHand as one revolute "
+                "joint of 0-90 deg midway between the two rolling axes (19 joints), where the paper's ADAMS model has "
+                "two joints and a virtual link per SR joint, kept equal by a gear wheel (A.1 Fig. 5). The fingertips "
+                "lie within 3.8 mm (the thumb 5.4 mm) of the two-joint chain's at full flexion. The two-joint model is kept "
+                "(`PhysicsParams(sr_joints='twin')`; Vito's hands in chapter 1.2.6 use it), but its 2.5 g virtual "
+                "links under stiff drives let PhysX deliver only a fraction of the synergy's squeeze at a usable "
+                f"step, and it costs 1.6x the stepping (`PhysicsParams` and `benchmarks/bench_softhand_fidelity.py`). "
+                f"Each finger joint carries {ph.joint_armature:g} kg m^2 of armature for the actuation's reflected "
+                "inertia; it lets the solver converge on the squeeze within the step.")
         tw = [r["metrics"]["twin_residual"] for r in self.records if r.get("outcome") == "stable"]
-        if tw:
+        if tw and ph.sr_joints == "twin":
             lines.append(
                 f"- **Twin joints.** In the stable grasps max |q_a - q_b| over the 14 soft-rolling joints has median "
                 f"{np.median(tw):.2f} rad and maximum {max(tw):.2f} rad (free closure: "
@@ -509,8 +520,9 @@ class Results:
 
 
 def fidelity_summary() -> str | None:
-    """One sentence from ``benchmarks/results/softhand_fidelity.json`` (stable counts of the
-    same postures under the reference and the chosen solver settings), or None without it."""
+    """A few sentences from ``benchmarks/results/softhand_fidelity.json`` (the same postures
+    under the chosen solver settings, fine-step references and the former twin setting), or
+    None without it."""
     import json
 
     from pacman_lab.core.paths import REPO_ROOT
@@ -519,16 +531,22 @@ def fidelity_summary() -> str | None:
     if not path.is_file():
         return None
     data = json.loads(path.read_text())
-    ref, chosen = data["settings"][0], data["settings"][1]
+    if "references" not in data:  # a record of the benchmark before its settings were named
+        return None
+    ref, chosen = data["references"][0], data["settings"][1]
+    former = next((s for s in data["settings"] if s.startswith("former")), None)
     parts = []
     for obj, d in data["objects"].items():
         r, c = d["rows"][ref], d["rows"][chosen]
-        parts.append(f"{obj}: {r['stable']}/{r['postures']} stable with {ref.split(' ', 1)[1]}, "
-                     f"{c['stable']}/{c['postures']} with our {chosen.split(' ', 1)[1]} "
-                     f"(outcome agreement {100 * c['agreement_with_reference']:.0f} %)")
-    return ("The same postures under a finer PhysX step keep more grasps: " + "; ".join(parts)
-            + ". The grip the drives put through the contacts is not converged at our step, so our stable "
-              "shares likely underestimate this model's, most on heavy objects; the 10x settings lose more.")
+        txt = (f"{obj}: {c['stable']}/{c['postures']} stable at our setting ({c['sim_to_cpu']:.1f}x real time per "
+               f"core), {r['stable']}/{r['postures']} at 1/1000 s and 30 iterations (outcome agreement "
+               f"{100 * c['agreement'][ref]:.0f} %)")
+        if former:
+            f = d["rows"][former]
+            txt += f", {f['stable']}/{f['postures']} with the former twin-joint setting ({f['sim_to_cpu']:.1f}x)"
+        parts.append(txt)
+    return ("The same postures under other solver settings: "
+            + "; ".join(parts) + ".")
 
 
 def _pct(x) -> str:

@@ -22,27 +22,33 @@ _P = A1["protocol"]
 class PhysicsParams:
     """Physics of one grasp trial (A.1 Sec. V).
 
-    Time and solver (chosen by measurement, fidelity before speed)
-      dt = 1/500 s, solver_position_iterations = 20, velocity 2 (TGS). Why not coarser
-      (benchmarks/bench_softhand_fidelity.py, second session): the squeeze the drives
-      put through the contacts is a solver-convergence quantity. On one cup posture at the
-      end of phase 1 the hand-object contact force sums to 141 N at dt 1/1000-30 it, 99 N
-      at 1/500-20, 90 N at 1/250-30 and 11 N at 1/250-10, with the same drive torques and a
-      steady state (std < 1 N): the drive torque of the 2.5-10 g links does not reach a
-      0.3-1 kg object within few iterations. Fewer iterations therefore mean a weaker
-      grip and lost grasps, worst on the heavy pot (benchmarks/results/softhand_fidelity.json,
-      24 postures each, stable at 1/1000-30 / 1/500-20 / 1/250-10 / 1/250-10 with fingers x4:
-      cup 11 / 5 / 0 / 7, pot 5 / 0 / 0 / 2). The 10x settings (1/250-10: 11-12x per core)
-      change the physics more than ours does, so we stay at 1/500-20 (3.7-4.3x per core)
-      and report the issue's 10x target as not met (benchmarks/results/).
-      Explored and rejected: fixed tendons for the twin joints (NaN at stiffness >= 5
-      without damping; 1.6 rad residual under load with it), joint armature 1e-6..1e-4
-      (ejections, forces 3-10x the reference), convex parts capped at 32-64 vertices (no
-      speed-up: the cost is the 33-DoF articulation, 6.5x real time per core with no
-      contact at all at 1/500-20), and the PhysX scene flags (third session, 4 cup postures,
-      simulated over CPU time: 3.6x as set, 4.3x without enhanced determinism, which
-      ``sim.scene`` keeps for bit-identical reruns, 4.0x without PCM, which changed one outcome,
-      3.3x with friction only in the last iterations).
+    Hand model, time and solver (chosen by measurement; benchmarks/bench_softhand_fidelity.py,
+    benchmarks/results/softhand_fidelity.json, cup and pot, 24 postures each)
+      sr_joints = "single": each soft-rolling joint is one revolute joint of 0..90 deg midway
+        between the twin model's two halves (``SoftHand.sr_joints``). The twin model (33
+        joints, 2.5 g virtual links, a coupling spring for the gear wheels) is exact in its
+        kinematics but costs 1.6x the stepping with no contact at all and grips weakly: its
+        stiff (2E + 20 Nm/rad) drives on 2.5 g links converge too slowly for the squeeze to
+        reach the object (median eq. 5 net force of the stable grasps 21 N on the cup at
+        1/1000 s, 30 iterations; the single model 157 N). The single model's fingertips lie
+        within 3.8 mm (the thumb 5.4 mm) of the twin's at full flexion.
+      joint_armature = 1e-5 kg m^2 per finger joint: the reflected inertia of the tendon-driven
+        actuation, about a 10 g mass at 3 cm. Without it a drive's impulse on a 5 g link
+        reaches its spring force by about d dt / I of the gap per solver iteration (I ~ 1e-7 kg
+        m^2), so the grip depends on the step and the iteration count (at 1/250 s, 20
+        iterations: net force 71 N without, 173 N with it, on the cup; stable 11 / 15 of 24).
+      dt = 1/250 s, solver_position_iterations = 20, velocity 2 (TGS): 12.5-13.5x real time per
+        core on the cup and pot, stable 15 / 13 of 24 against 14 / 15 at 1/1000 s, 30
+        iterations (outcome agreement 0.88 / 0.83). The former setting (twin, no armature,
+        1/500 s, 20 iterations) ran at 4x and agreed 0.75 / 0.79 with its own 1/1000 s run
+        (stable 5 / 0 against 11 / 5). 1/250 s with 10 iterations (20x) lost most pot grasps
+        (3 of 24). All of these are set here and can be changed per run.
+      Explored and rejected (earlier sessions, twin model): fixed tendons for the twin joints
+      (NaN at stiffness >= 5 without damping; 1.6 rad residual under load with it), convex
+      parts capped at 32-64 vertices (no speed-up: the cost is the articulation), and the
+      PhysX scene flags (4 cup postures, simulated over CPU time: 3.6x as set, 4.3x without
+      enhanced determinism, which ``sim.scene`` keeps for bit-identical reruns, 4.0x without
+      PCM, which changed one outcome, 3.3x with friction only in the last iterations).
       contact_offset = 2 mm: contacts are generated within this gap; a small value keeps
         the number of near-miss pairs (Python-side cost, STACK-NOTES) low.
     Phases (A.1 Sec. V, PaperValue ``A1.protocol``)
@@ -60,16 +66,14 @@ class PhysicsParams:
       joint elasticity E = 1 Nm/rad and synergy R from MODEL-FACTS (``SoftHand``);
       joint_damping = 0.05 Nm s/rad stands for the joint friction that A.1 models with the
         damping of its springs (time constant d/E = 50 ms, well below the 1.5 s ramp);
-      twin_coupling = 20 Nm/rad: spring on q_b - q_a of each SR joint (the ADAMS gear-wheel
-        constraint, A.1 Fig. 5c), 10x the half-joint spring 2E; its targets are refreshed
-        every ``coupling_every`` = 1 step: refreshing every 2nd step halves the Python cost
-        but flipped marginal grasps on the test cylinder (stable -> dropped), so we pay it;
-      finger_mass_scale = 1, joint_armature = 0: the finger links keep the MODEL-FACTS
-        masses (2.5-10 g) and no joint armature is added. Both are knobs of the fidelity
-        study (benchmarks/bench_softhand_fidelity.py): with the hand fixed and gravity off
-        they change no quasi-static equilibrium, only how well PhysX conditions the light
-        links, yet they change outcomes even at dt 1/1000 (pot: 5/24 stable at scale 1,
-        11/24 at scale 4), so they are not a free speed-up and stay at the model's values;
+      twin_coupling = 20 Nm/rad (twin model only): spring on q_b - q_a of each SR joint (the
+        ADAMS gear-wheel constraint, A.1 Fig. 5c), 10x the half-joint spring 2E; its targets
+        are refreshed every ``coupling_every`` = 1 step: refreshing every 2nd step halves the
+        Python cost but flipped marginal grasps on the test cylinder, so we pay it;
+      finger_mass_scale = 1: the finger links keep the MODEL-FACTS masses (5-15 g). With the
+        hand fixed and gravity off mass changes no quasi-static equilibrium, only how well
+        PhysX conditions the links, yet it changed outcomes even at dt 1/1000 (twin model,
+        pot: 5/24 stable at scale 1, 11/24 at scale 4), so it stays at the model's values;
       hand_gravity = False: the hand is carried by a robot; its 5-10 g links would bend the
         fingers by < 1 % of their range under E = 1 Nm/rad (and would bias the q* check).
     Contact
@@ -78,7 +82,12 @@ class PhysicsParams:
         material value. restitution = 0.
     Stability criterion (A.1 Sec. V: "velocity of the object ... smaller than a tolerance")
       speed_tol = 0.02 m/s for the object's centre-of-mass speed at the end of phase 2 (a
-        falling object passes 0.02 m/s after 2 ms of free fall), and the object must still
+        falling object passes 0.02 m/s after 2 ms of free fall), measured as the displacement
+        of the centre of mass over the last ``speed_window`` = 0.1 s. Not the solver's body
+        velocity: TGS leaves the position-correction velocity of a pressed contact in it, so
+        a pot held still (its height constant to 0.1 mm over phase 2) read 0.063 m/s at
+        1/250 s (0.019 at 30 iterations, 0 at 1/1000 s). ``speed_window = 0`` uses the solver's
+        velocity (the handoff chapter's grasp synthesis keeps it). The object must still
         be in the hand: at least ``min_hand_links`` hand links touching it and its centre
         within ``in_hand_radius`` of the palm centre.
       penetration_tol = 1 mm: a start configuration whose hand-object overlap is deeper is
@@ -87,7 +96,7 @@ class PhysicsParams:
         was ejected (first strategy's failure mode).
     """
 
-    dt: float = 1.0 / 500.0  # s
+    dt: float = 1.0 / 250.0  # s
     solver_position_iterations: int = 20
     solver_velocity_iterations: int = 2
     contact_offset: float = 0.002  # m
@@ -100,17 +109,25 @@ class PhysicsParams:
     coupling_every: int = 1  # steps between updates of the coupling targets
     finger_mass_scale: float = 1.0  # x MODEL-FACTS masses of the finger links (fidelity study knob)
     finger_inertia_floor: float = 0.0  # kg m^2, lower bound on finger link moments (study knob)
-    joint_armature: float = 0.0  # kg m^2 per finger joint (study knob)
+    joint_armature: float = 1e-5  # kg m^2 per finger joint (the actuation's reflected inertia)
+    sr_joints: str = "single"  # "single" (19 joints) or "twin" (33), see SoftHand.sr_joints
     hand_gravity: bool = False
     friction: float = 1.0
     restitution: float = 0.0
     object_mass: float | None = None  # kg; None: the object's declared mass
     speed_tol: float = 0.02  # m/s
+    speed_window: float = 0.1  # s over which the object's final speed is measured
     min_hand_links: int = 2
     in_hand_radius: float = 0.25  # m
     penetration_tol: float = 0.001  # m
     eject_displacement: float = 0.02  # m
     net_force_steps: int = 10  # steps averaged for eq. 5 at the end
+
+    def __post_init__(self):
+        if self.sr_joints not in ("single", "twin"):
+            raise ValueError(f"PhysicsParams.sr_joints must be 'single' or 'twin', got {self.sr_joints!r}")
+        if not self.speed_window >= 0:
+            raise ValueError(f"PhysicsParams.speed_window must be >= 0 s, got {self.speed_window}")
 
     def eta(self, t: float) -> float:
         """Motor torque eta(t) in Nm (the one torque-time curve of every trial)."""

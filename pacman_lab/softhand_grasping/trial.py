@@ -5,8 +5,10 @@ Protocol
 * Scene: the object in its A.2 Sec. III frame (base on z = 0) resting on a static support box
   whose top is z = 0; the SoftHand fixed in space at the requested palm pose; gravity -z.
 * Hand-table contact is disabled with PhysX collision groups (hand: type 1 / affinity 2,
-  object: 2 / 1|4, support: 4 / 2), which also disables hand self-collision (the 33 links
-  overlap at their joints, like the ADAMS CAD parts).
+  object: 2 / 1|4, support: 4 / 2), which also disables hand self-collision (the finger
+  links overlap at their joints, like the ADAMS CAD parts).
+* The hand is ``hand_model(physics.sr_joints)``: one joint per soft-rolling joint (19) by
+  default, or the twin model (33) of Vito's hands; see ``PhysicsParams``.
 * t = 0: one step, then the hand-object contacts are read: any overlap deeper than
   ``penetration_tol`` marks the start as interpenetrating; the trial stops there (A.1: "the
   simulation was skipped").
@@ -18,8 +20,8 @@ Protocol
   ``ejected`` (untouched but pushed more than ``eject_displacement``) or ``out_of_reach``.
 
 Speed. Contacts are read three times (t = 0, end of phase 1, last ``net_force_steps``
-steps), never in the stepping loop; per step Python only updates the 28 drive targets of
-the twin coupling (``SynergyDrive.apply``).
+steps), never in the stepping loop; per step Python touches the drives only when eta
+changes (and, for the twin model, updates the 28 coupling targets; ``SynergyDrive.apply``).
 
 Palm forces. The paper's ADAMS set-up did not measure the palm force (A.1 Sec. VI); ours
 does: ``net_force`` (eq. 5) sums every hand link's contact forces including the palm,
@@ -60,10 +62,27 @@ __all__ = [
     "root_pose_from_palm",
     "palm_from_root",
     "HAND",
+    "hand_model",
     "free_closure",
 ]
 
 HAND = SoftHand("right", prefix="hand_")
+
+
+@functools.lru_cache(maxsize=None)
+def hand_model(sr_joints: str = "twin") -> SoftHand:
+    """The trial's right SoftHand with the SR-joint model ``PhysicsParams.sr_joints``
+    (``HAND`` is the twin one)."""
+    return HAND if sr_joints == HAND.sr_joints else SoftHand("right", prefix=HAND.prefix, sr_joints=sr_joints)
+
+
+def hand_for_q(q_full) -> SoftHand:
+    """The trial hand whose articulation has ``len(q_full)`` joints (33 twin, 19 single)."""
+    n = len(q_full)
+    for sr in ("twin", "single"):
+        if hand_model(sr).n_full == n:
+            return hand_model(sr)
+    raise ValueError(f"hand_for_q: no SoftHand model has {n} joints (33 twin, 19 single)")
 HAND_GROUPS = [1, 2, 0, 0]
 OBJECT_GROUPS = [2, 1 | 4, 0, 0]
 TABLE_GROUPS = [4, 2, 0, 0]
@@ -129,7 +148,8 @@ class TrialOutcome:
     status: str  # stable | dropped | ejected | out_of_reach | interpenetration
     stable: bool
     penetration: float  # m, deepest hand-object overlap at t = 0 (>= 0)
-    object_speed: float = float("nan")  # m/s at the end
+    object_speed: float = float("nan")  # m/s, centre-of-mass displacement over the last speed_window
+    object_speed_physx: float = float("nan")  # m/s, the solver's body velocity at the end (see PhysicsParams)
     object_displacement: float = float("nan")  # m, end - start
     phase1_touching: list = field(default_factory=list)  # hand links touching at the end of phase 1
     touching: list = field(default_factory=list)  # hand links touching at the end
@@ -140,7 +160,7 @@ class TrialOutcome:
     n_contacts: int = 0
     synergy: float = float("nan")  # s = R q at the end (eq. 1)
     twin_residual: float = float("nan")  # rad, max |q_a - q_b| at the end
-    q_final: list = field(default_factory=list)  # 33 angles, SoftHand.joint_names order
+    q_final: list = field(default_factory=list)  # 19 (33 twin) angles, SoftHand.joint_names order
     object_pose_final: list = field(default_factory=list)  # 4x4
     root_pose: list = field(default_factory=list)  # 4x4 hand flange pose
     sim_time: float = 0.0  # s simulated
@@ -201,14 +221,15 @@ def _build(om: ObjectModel, root_pose, physics: PhysicsParams, with_table: bool 
         solver_velocity_iterations=physics.solver_velocity_iterations, contact_offset=physics.contact_offset,
         static_friction=physics.friction, dynamic_friction=physics.friction, restitution=physics.restitution,
     )
-    art = _build_hand(scene, root_pose, physics.friction, physics.restitution)
+    hand = hand_model(physics.sr_joints)
+    art = _build_hand(scene, root_pose, physics.friction, physics.restitution, hand.sr_joints)
     _condition_fingers(art, physics)
     for link in art.get_links():
         for s in link.get_collision_shapes():
             s.set_collision_groups(HAND_GROUPS)
         if not physics.hand_gravity:
             link.disable_gravity = True
-    drive = SynergyDrive(HAND, art, damping=physics.joint_damping, coupling_stiffness=physics.twin_coupling,
+    drive = SynergyDrive(hand, art, damping=physics.joint_damping, coupling_stiffness=physics.twin_coupling,
                          coupling_every=physics.coupling_every)
     table = None
     if with_table:
@@ -244,7 +265,7 @@ def _condition_fingers(art, physics: PhysicsParams) -> None:
 
 
 @functools.lru_cache(maxsize=8)
-def _hand_builder(friction: float, restitution: float):
+def _hand_builder(friction: float, restitution: float, sr_joints: str = "twin"):
     """SAPIEN's parse of the hand URDF, once per process and material: the XML parse cost
     ~0.2 s per trial, a fifth of a whole trial. The articulation builder only records links,
     shapes and joints; every :func:`_build_hand` call makes new entities from it."""
@@ -253,7 +274,7 @@ def _hand_builder(friction: float, restitution: float):
 
     from pacman_lab.robots.urdf import parse_urdf_xml, validate_urdf_tree
 
-    text = _hand_urdf()
+    text = _hand_urdf(sr_joints)
     validate_urdf_tree(parse_urdf_xml(text, "SoftHand"), "SoftHand")  # no <visual>: written without
     loader = URDFLoader()
     loader.set_scene(sapien.Scene([sapien.physx.PhysxCpuSystem()]))
@@ -266,10 +287,10 @@ def _hand_builder(friction: float, restitution: float):
     return arts[0]
 
 
-def _build_hand(scene, root_pose, friction: float, restitution: float):
+def _build_hand(scene, root_pose, friction: float, restitution: float, sr_joints: str = "twin"):
     import sapien
 
-    b = _hand_builder(float(friction), float(restitution))
+    b = _hand_builder(float(friction), float(restitution), sr_joints)
     b.set_scene(scene)
     b.initial_pose = sapien.Pose(np.asarray(root_pose, float))
     art = b.build(fix_root_link=True)
@@ -279,9 +300,9 @@ def _build_hand(scene, root_pose, friction: float, restitution: float):
     return art
 
 
-@functools.lru_cache(maxsize=1)
-def _hand_urdf() -> str:
-    return softhand_urdf("right", prefix=HAND.prefix)
+@functools.lru_cache(maxsize=2)
+def _hand_urdf(sr_joints: str = "twin") -> str:
+    return softhand_urdf("right", prefix=HAND.prefix, sr_joints=sr_joints)
 
 
 def _is_hand(name: str) -> bool:
@@ -344,16 +365,24 @@ def simulate_grasp(obj, palm_pose, physics: PhysicsParams | None = None) -> Tria
     scene.remove_entity(table)
     rb.wake_up()
     k = max(1, min(physics.net_force_steps, n2))
+    w = min(max(1, int(round(physics.speed_window / dt))), n2)  # 0 only when phase 2 is empty
     nfs = []
     pts = []
+    com_w = _com(ent, rb) if w == n2 else None
     for i in range(n2):
         drive.apply(physics.eta((n1 + i) * dt))
         step()
+        if i == n2 - w - 1:
+            com_w = _com(ent, rb)
         if i >= n2 - k:
             pts = contacts_between(scene, _is_hand, "object", dt=dt)
             nfs.append(_nf(pts, weight))
     T_obj = pose_matrix(ent)
-    speed = body_speed(rb)
+    speed_physx = body_speed(rb)
+    if physics.speed_window <= 0:
+        speed = speed_physx
+    else:
+        speed = float(np.linalg.norm(_com(ent, rb) - com_w) / (w * dt)) if w else float("nan")
     touching = sorted({p.a for p in pts})
     dist = float(np.linalg.norm(T_obj[:3, 3] - palm_centre))
     ok = (np.isfinite(speed) and speed < physics.speed_tol and len(touching) >= physics.min_hand_links
@@ -365,16 +394,23 @@ def simulate_grasp(obj, palm_pose, physics: PhysicsParams | None = None) -> Tria
     else:
         status = "ejected" if disp1 > physics.eject_displacement else "out_of_reach"
     q = drive.q_full()
+    hand = drive.hand
     nf = np.mean(np.array(nfs), axis=0) if nfs else np.full(3, np.nan)
     return TrialOutcome(
-        status=status, stable=bool(ok), penetration=pen, object_speed=speed,
+        status=status, stable=bool(ok), penetration=pen, object_speed=speed, object_speed_physx=speed_physx,
         object_displacement=float(np.linalg.norm(T_obj[:3, 3] - start)), phase1_touching=touching1,
-        touching=touching, closure_index=HAND.closure_index(HAND.collapse(q)), net_force=float(nf[0]),
+        touching=touching, closure_index=hand.closure_index(hand.collapse(q)), net_force=float(nf[0]),
         net_force_fingers=float(nf[1]), palm_force_share=float(nf[2]), n_contacts=len(pts),
-        synergy=float(HAND.synergy_value(q)), twin_residual=HAND.twin_residual(q), q_final=q.tolist(),
+        synergy=float(hand.synergy_value(q)), twin_residual=hand.twin_residual(q), q_final=q.tolist(),
         object_pose_final=T_obj.tolist(), sim_time=(n1 + n2) * dt, step_time=step_time,
         wall_time=time.perf_counter() - t_start, cpu_time=time.process_time() - c_start, **common,
     )
+
+
+def _com(ent, rb) -> np.ndarray:
+    """World position of the body's centre of mass."""
+    T = pose_matrix(ent)
+    return T[:3, :3] @ np.asarray(rb.get_cmass_local_pose().p, float) + T[:3, 3]
 
 
 def grasp_trial(inputs: dict) -> dict:
@@ -388,7 +424,8 @@ def grasp_trial(inputs: dict) -> dict:
 
 
 def free_closure(physics: PhysicsParams | None = None, duration: float | None = None, every: int = 2):
-    """Free closure of the hand (no object, A.1 Fig. 7): returns (t, q19 trajectory, q33 final).
+    """Free closure of the hand (no object, A.1 Fig. 7): returns (t, q19 trajectory, final joint
+    angles of the articulation: 19 or, with ``sr_joints="twin"``, 33).
 
     Uses the trial's scene, drive and torque curve, without object and support."""
     physics = physics or PhysicsParams()
@@ -405,13 +442,13 @@ def free_closure(physics: PhysicsParams | None = None, duration: float | None = 
     return np.array(ts), np.array(qs), drive.q_full()
 
 
-@functools.lru_cache(maxsize=1)
-def _pin_hand():
+@functools.lru_cache(maxsize=2)
+def _pin_hand(sr_joints: str = "twin"):
     import xml.etree.ElementTree as ET
 
     import pinocchio as pin
 
-    xml = _hand_urdf()
+    xml = _hand_urdf(sr_joints)
     model = pin.buildModelFromXML(xml)
     boxes = []  # (link, 4x4 in link, half extents)
     from scipy.spatial.transform import Rotation
@@ -432,13 +469,15 @@ def _pin_hand():
 
 def hand_boxes(root_pose, q_full) -> list[tuple[np.ndarray, np.ndarray]]:
     """World pose (4x4) and half extents of every collision box of the hand at joint angles
-    ``q_full`` (33, ``HAND.joint_names`` order) with the root at ``root_pose`` (Pinocchio FK)."""
+    ``q_full`` (33 or 19, ``joint_names`` order of the hand model with that many joints) with
+    the root at ``root_pose`` (Pinocchio FK)."""
     import pinocchio as pin
 
-    model, boxes = _pin_hand()
+    hand = hand_for_q(q_full)
+    model, boxes = _pin_hand(hand.sr_joints)
     data = model.createData()
     q = np.zeros(model.nq)
-    for n, v in zip(HAND.joint_names, q_full):
+    for n, v in zip(hand.joint_names, q_full):
         q[model.joints[model.getJointId(n)].idx_q] = v
     pin.framesForwardKinematics(model, data, q)
     R = np.asarray(root_pose, float)
