@@ -30,8 +30,8 @@ import numpy as np
 def main() -> dict:
     ap = argparse.ArgumentParser()
     ap.add_argument("--object", default="cup")
-    ap.add_argument("--batch", type=int, default=8)
-    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--batch", type=int, default=16, help="trials for the two-worker batch")
+    ap.add_argument("--repeats", type=int, default=8, help="trials for the one-core measurements")
     args = ap.parse_args()
 
     from pacman_lab.core.report import write_benchmark
@@ -46,8 +46,8 @@ def main() -> dict:
 
     pts, nrm = mesh_points(load_object(args.object).mesh, 3000, seed=0)
     rng = np.random.default_rng(0)
-    idx = rng.choice(len(pts), size=max(args.batch, 4 * args.repeats), replace=False)
-    poses = [mesh_point_poses(pts[i], nrm[i], 8, 0.005)[0] for i in idx]
+    idx = rng.choice(len(pts), size=len(pts), replace=False)
+    candidates = (mesh_point_poses(pts[i], nrm[i], 8, 0.005)[0] for i in idx)
 
     def one(physics, pose_list):
         rows = [simulate_grasp(om, T, physics) for T in pose_list]
@@ -61,16 +61,22 @@ def main() -> dict:
                 "build_s_mean": float(np.mean([o.build_time for o in rows]))}
 
     ph = PhysicsParams()
-    simulate_grasp(om, poses[0], ph)  # warm-up: imports, URDF cache
-    # postures that do not start interpenetrating (those stop after one step)
-    runnable = [T for T in poses if simulate_grasp(om, T, ph.with_(phase1=0.01, phase2=0.0)).status != "interpenetration"]
+    # postures that do not start interpenetrating (those stop after one step): the batch and
+    # the per-core measurement run whole trials only
+    probe = ph.with_(phase1=0.01, phase2=0.0)
+    runnable = []
+    for T in candidates:
+        if simulate_grasp(om, T, probe).status != "interpenetration":  # (the first call warms up)
+            runnable.append(T)
+        if len(runnable) >= max(args.batch, args.repeats):
+            break
     chosen = one(ph, runnable[: args.repeats])
     former = one(ph.with_(sr_joints="twin", joint_armature=0.0, dt=1 / 500, solver_position_iterations=20),
                  runnable[: args.repeats])
     coarse = one(ph.with_(dt=1 / 200, solver_position_iterations=6, solver_velocity_iterations=1),
                  runnable[: args.repeats])
 
-    inputs = [_trial_input(args.object, T, ph, stage="bench", point=int(i), rot=0) for i, T in zip(idx, poses)]
+    inputs = [_trial_input(args.object, T, ph, stage="bench", point=i, rot=0) for i, T in enumerate(runnable)]
     with tempfile.TemporaryDirectory() as tmp:
         t0 = time.perf_counter()
         recs = run_batch(grasp_trial, inputs[: args.batch], Path(tmp) / "bench.jsonl", workers=2, desc="bench",

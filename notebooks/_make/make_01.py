@@ -23,7 +23,7 @@ Pisa/IIT SoftHand on kitchenware, with
   (Fig. 8/12), and a friction x motor-torque sensitivity study.
 
 Run time: fast mode (cup only, a handful of postures) about 1-2 minutes on 2 cores; paper mode
-(four objects, 1,600 + cloud trials, resumable) about 30 minutes on 2 cores (27 min measured).
+(four objects, 1,600 + cloud trials, resumable) about 15 minutes on 2 cores (13 min measured).
 """),
     code("""
 from IPython.display import Markdown, display

@@ -26,7 +26,7 @@ Reproduces annex **A.2** of PaCMan DR 4.2 (Bonilla, Resasco, Gabiccini, Bicchi):
 
 Run time: fast mode (2 candidates and 2 A.1 postures per object) about 1-2 minutes on 2 cores,
 once the objects' convex decompositions are cached; paper mode (200 + 200 trials per object and
-the partial view, resumable) about 45 minutes on 2 cores.
+the partial view, resumable) about 10 minutes on 2 cores (9 min measured).
 """),
     code("""
 from IPython.display import Markdown, display

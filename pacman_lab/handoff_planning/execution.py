@@ -480,6 +480,11 @@ class ExecParams:
     settle_time: float = 0.3  # s after each segment
     arm_stiffness: float = 3000.0  # N m / rad (position-controlled LWR)
     arm_damping: float = 150.0
+    # kg m^2 on each finger joint (the actuation's reflected inertia; A.1 uses 1e-5, see
+    # ``softhand_grasping.physics.PhysicsParams.joint_armature``); 0: none. The grasps, closures
+    # and releases here were tuned without it: 1e-5 (paper scripts, measured) lost the lying can
+    # at exp2's first close (7.2 cm off, stopped) and left exp1 12.3 cm off (was 1.0 cm)
+    hand_joint_armature: float = 0.0
     friction: float = 1.0
     object_mass: float = 0.25  # kg
     object_angular_damping: float = 20.0  # 1/s (rolling resistance, see ``_add_cylinder``)
@@ -607,6 +612,10 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
     for i in arm_idx:
         joints[i].set_drive_properties(params.arm_stiffness, params.arm_damping, 1e4, "force")
     hands = {e: SynergyDrive(SoftHand(SIDES[e]), art) for e in SIDES}
+    if params.hand_joint_armature > 0:
+        for h in hands.values():
+            for j in h.joints:
+                j.set_armature(np.array([params.hand_joint_armature], np.float32))
     for h in hands.values():
         h.apply(0.0)
     art.set_qpos(script.q0.astype(np.float32))

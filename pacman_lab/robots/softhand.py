@@ -43,10 +43,10 @@ cylinder without coupling), so :class:`SynergyDrive` adds a coupling spring ``k_
 (default 20 Nm/rad) standing in for the gear-wheel constraint of A.1 Fig. 5c. PhysX fixed
 tendons (SAPIEN's translation of ``<mimic>``) were tried and diverged with these light links
 at every stiffness tried (0.5-1e5), so the URDF's ``<mimic>`` tags are optional (off).
-In simulation the spring is a PhysX joint drive (stiffness ``2E`` or ``E``, target 0: implicit,
-so stable at any ``dt`` with 2.5 g links) and ``R eta`` is applied as a joint force
-(``set_qf``). :meth:`SoftHand.twin_residual` measures ``max |q_a - q_b|``; the chapter and the
-tests report it.
+In simulation the whole of eq. 2 is a PhysX joint drive (stiffness ``2E`` or ``E``, target
+``R eta / k``: implicit, so stable at any ``dt`` with 2.5 g links; ``R eta`` as an explicit
+joint force spun a 5 g link past its limit at 2 ms, measured). :meth:`SoftHand.twin_residual`
+measures ``max |q_a - q_b|``; the chapter and the tests report it.
 """
 
 from __future__ import annotations

@@ -507,6 +507,20 @@ class Results:
             "parts or procedural stand-ins (not the paper's CAD meshes), friction is 1.0 rather than ADAMS' tuned contact, "
             "and the torque curve is ours (linear ramp to "
             f"{self.params.physics.eta_max:g} Nm in {self.params.physics.ramp:g} s); the paper does not publish its curve.")
+        more = [o for o in self.params.objects if A1["table1"].get(o)
+                and t1[o]["successful_postures"] > A1["table1"][o]["successful_postures"].value]
+        nf_hi = {o: t2[o]["net_force_fingers"][1] for o in self.params.objects
+                 if A1["table2"].get(o) and t2[o]["net_force_fingers"][1] is not None}
+        if more and nf_hi:
+            paper_hi = max(A1["table2"][o]["net_force"].value[1] for o in nf_hi)
+            lines.append(
+                f"- **More stable grasps than the paper's** ({', '.join(more)}). Our grasps squeeze much harder: the "
+                f"fingers-only net force (eq. 5) of our stable grasps reaches {max(nf_hi.values()):.0f} N where the "
+                f"paper's stays at or below {paper_hi:g} N. The paper gives neither its motor torque nor its contact "
+                f"model, so we keep eta_max = {self.params.physics.eta_max:g} Nm (the torque that closes the free hand to "
+                "its limits, Fig. 7) rather than tune to its counts; a firmer grip and friction 1.0 hold postures an "
+                "ADAMS hand with a weaker squeeze or softer contacts would lose. The sensitivity grid shows how the "
+                "stable share moves with friction and torque.")
         fid = fidelity_summary()
         if fid:
             lines.append(f"- **Solver sensitivity** (`benchmarks/bench_softhand_fidelity.py`). {fid}")
