@@ -25,6 +25,14 @@ F_ON = 0.1  # N, a penalty contact counts as active above this normal force
 LAMBDA_ON_FRACTION = 0.1  # time stepping: active when lambda_N > 0.1 lambda_ref
 
 
+# Where the fine stage's time goes (disk_env, N = 180, from the N = 40 solution; IPOPT timing
+# statistics): 68 s for 595 iterations, 2.2 s of it in function evaluations, the rest in the
+# KKT solves of the search direction (37 s) and of the adaptive barrier update (28 s). Measured
+# on the fine stage and not kept (iterations, s, objective; 595, 68 s, f 2.70 as set):
+# mumps_pivtol 1e-8 326 it but a worse optimum (f 4.92); max_soc 0 546 it, 68 s; monotone mu
+# capped at 1,500 it; mu_oracle probing 1,148 it; quality_function_max_section_steps 2 632 it;
+# adaptive_mu_globalization never-monotone-mode 443 it on disk_env but 1,277 (805 as set) on
+# disk_env_lift, and capsule_gripper capped at 1,500 either way.
 FINE_STAGE_IPOPT = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6,
                     "ipopt.slack_bound_push": 1e-6, "ipopt.slack_bound_frac": 1e-6}
 
