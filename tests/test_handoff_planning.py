@@ -559,3 +559,18 @@ def test_experiment1_plan_is_the_papers_aerial_handoff(vito):
     k = max(i for i, n in enumerate(names) if n.startswith("TopRightHand"))
     assert names[1].startswith("TopRightHand") and "LeftHand" in names[k + 1]
     assert not any(n.endswith("Table") for n in names[1:-1])
+
+
+def test_single_joint_hands_carry_through_the_planner_and_geometry():
+    """``Params.hand_sr_joints = "single"``: Vito's kinematics, the hand collision geometry and
+    the synthesis all use the 19-joint SoftHand (the default stays the twin model)."""
+    from pacman_lab.handoff_planning import experiment_db as ed
+    from pacman_lab.handoff_planning.robot import VitoPlanner
+
+    twin, single = VitoPlanner(), VitoPlanner(sr_joints="single")
+    assert twin.kin.nq - single.kin.nq == 2 * (33 - 19)
+    assert any(n.endswith("index_inner_joint") for n in single.kin.joint_names)
+    geo = ed.HandGeometry("left", "single")
+    q = geo.finger_q(np.full(19, 0.3))
+    assert len(q) == 19 and all(n.startswith("left_hand_") for n in q)
+    assert ed.synthesis_physics("single").sr_joints == "single" and ed.synthesis_physics().sr_joints == "twin"

@@ -79,6 +79,14 @@ class Params:
     quality_weight: float = 2.0  # extra cost (1 - Q) on entering a grasp (beyond the paper)
     monitor_replan: bool = True  # re-plan from the observed pose after a detected drop
     record_animation: bool = True
+    # Vito's SoftHands: "twin" SR joints (33) or "single" (19, A.1's model), and the finger
+    # armature of the execution (ExecParams). The grasp depths and the releases were tuned on the
+    # twin hand; A.1's single-joint hand (paper mode, measured) changes the synthesised grasps and
+    # with them Exp 1's plan (a handoff through the table), and fails both experiments: with
+    # 1e-5 kg m^2 armature Exp 1 ends 31 cm / 28 deg off (7 of 18 segments), Exp 2 38 cm; without,
+    # 25 cm and 85 cm. Re-tuning the grasps for it is open work.
+    hand_sr_joints: str = "twin"
+    hand_joint_armature: float = 0.0
 
     @classmethod
     def paper(cls) -> "Params":
@@ -438,7 +446,8 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> Resul
 
         # experiment database
         t = time.perf_counter()
-        dbp = experiment_db.ExperimentDBParams(azimuths=tuple(np.deg2rad(a) for a in params.azimuths_deg))
+        dbp = experiment_db.ExperimentDBParams(azimuths=tuple(np.deg2rad(a) for a in params.azimuths_deg),
+                                               sr_joints=params.hand_sr_joints)
         db_path, rep = experiment_db.build_experiment_db(tmp / "experiment.sqlite", dbp, progress=progress)
         snap = database.load(db_path)
         res._snapx = snap
@@ -447,7 +456,7 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> Resul
         res.timings["experiment_db_s"] = time.perf_counter() - t
         log(f"[A.6] experiment database: {len(snap.grasps)} grasps, {len(snap.transitions)} transitions")
 
-        robot = VitoPlanner(seed=params.seed)
+        robot = VitoPlanner(seed=params.seed, sr_joints=params.hand_sr_joints)
         G = graph.build_graph(snap, costs)
         for name in params.plan_experiments:
             spec = EXPERIMENTS[name]
@@ -489,7 +498,8 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> Resul
             e["script_time_s"] = time.perf_counter() - t
             e["segments"] = [sg.to_dict() for sg in script.segments]
             log(f"[A.6] {name}: {len(script.segments)} segments from RRT-Connect in {e['script_time_s']:.1f} s")
-            xp = execution.ExecParams(dt=params.exec_dt, joint_speed=params.joint_speed)
+            xp = execution.ExecParams(dt=params.exec_dt, joint_speed=params.joint_speed,
+                                      hand_joint_armature=params.hand_joint_armature)
             r = execution.execute(script, robot, xp, record=params.record_animation)
             e["execution"] = r.to_dict()
             e["_track"] = r.object_track

@@ -611,7 +611,7 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
     arm_idx = np.concatenate([robot.arm_index[e] for e in SIDES])
     for i in arm_idx:
         joints[i].set_drive_properties(params.arm_stiffness, params.arm_damping, 1e4, "force")
-    hands = {e: SynergyDrive(SoftHand(SIDES[e]), art) for e in SIDES}
+    hands = {e: SynergyDrive(SoftHand(SIDES[e], sr_joints=robot.sr_joints), art) for e in SIDES}
     if params.hand_joint_armature > 0:
         for h in hands.values():
             for j in h.joints:

@@ -102,15 +102,18 @@ class SynthesisResult:
     wall_time: float
 
 
-def synthesis_physics():
+def synthesis_physics(sr_joints: str = "twin"):
     """The A.1 harness settings the experiment database's grasps are synthesised with.
 
-    Vito's hands are the twin SR-joint SoftHand (33 joints), so a grasp is synthesised on that
-    model, with the settings the handoff experiments were tuned on: no armature, dt 1/500 s,
-    20 iterations and the solver's body velocity for the stability test. A.1's own defaults
-    (single SR joints, armature, 1/250 s) changed after that; see ``PhysicsParams``."""
+    Vito's hands are by default the twin SR-joint SoftHand (33 joints), so a grasp is
+    synthesised on that model, with the settings the handoff experiments were tuned on: no
+    armature, dt 1/500 s, 20 iterations and the solver's body velocity for the stability test.
+    A.1's own defaults (single SR joints, armature, 1/250 s) changed after that; see
+    ``PhysicsParams``. ``sr_joints="single"`` gives A.1's defaults."""
     from pacman_lab.softhand_grasping.physics import PhysicsParams
 
+    if sr_joints == "single":
+        return PhysicsParams(sr_joints="single")
     return PhysicsParams(sr_joints="twin", joint_armature=0.0, dt=1.0 / 500.0, solver_position_iterations=20,
                          speed_window=0.0)
 
@@ -141,15 +144,15 @@ def synthesise_grasp(kind: str, azimuth: float, physics=None) -> SynthesisResult
 class HandGeometry:
     """Collision primitives of a SoftHand at a given finger configuration (coal)."""
 
-    def __init__(self, side: str):
+    def __init__(self, side: str, sr_joints: str = "twin"):
         import pinocchio as pin
 
         from pacman_lab.robots.kinematics import build_kinematics
         from pacman_lab.robots.softhand import SoftHand, softhand_urdf
 
         self.side = side
-        self.hand = SoftHand(side)
-        urdf = softhand_urdf(side)
+        self.hand = SoftHand(side, sr_joints=sr_joints)
+        urdf = softhand_urdf(side, sr_joints=sr_joints)
         self.kin = build_kinematics(urdf)
         self.gm = pin.buildGeomFromUrdfString(self.kin.model, urdf, pin.COLLISION)
         self.gd = pin.GeometryData(self.gm)
@@ -173,10 +176,10 @@ class HandGeometry:
         return out
 
     def finger_q(self, q_full_right_order: np.ndarray) -> dict[str, float]:
-        """Map a right-hand trial's 33 angles (``hand_`` prefix order) to this hand's joint names."""
+        """Map a right-hand trial's angles (33 or 19, ``hand_`` prefix order) to this hand's joint names."""
         from pacman_lab.robots.softhand import SoftHand
 
-        src = SoftHand("right", prefix="hand_")
+        src = SoftHand("right", prefix="hand_", sr_joints=self.hand.sr_joints)
         return {n.replace("hand_", self.hand.prefix, 1): float(v) for n, v in zip(src.joint_names, q_full_right_order)}
 
 
@@ -218,6 +221,7 @@ class ExperimentDBParams:
     # every geometric candidate with the trial's verdict in its quality (with GRASP_DEPTH the
     # A.1 harness holds every side and top candidate; at PALM_DEPTH it held none).
     require_stable: bool = False
+    sr_joints: str = "twin"  # the SoftHand model the grasps are synthesised and checked with
 
 
 def experiment_snapshot(params: ExperimentDBParams = ExperimentDBParams(), synth: list[SynthesisResult] | None = None,
@@ -246,7 +250,7 @@ def experiment_snapshot(params: ExperimentDBParams = ExperimentDBParams(), synth
                     synth.append(dataclasses.replace(r0, kind="bottom", T_palm=FLIP @ r0.T_palm,
                                                      T_obj_in_palm=r0.T_obj_in_palm @ np.linalg.inv(FLIP), wall_time=0.0))
                 else:
-                    synth.append(synthesise_grasp(kind, az))
+                    synth.append(synthesise_grasp(kind, az, synthesis_physics(params.sr_joints)))
                     done[key] = synth[-1]
                 if progress:
                     r = synth[-1]
@@ -274,7 +278,7 @@ def experiment_snapshot(params: ExperimentDBParams = ExperimentDBParams(), synth
             hand_ids[gid] = r
             gid += 1
 
-    geo = {LEFT: HandGeometry("left"), RIGHT: HandGeometry("right")}
+    geo = {LEFT: HandGeometry("left", params.sr_joints), RIGHT: HandGeometry("right", params.sr_joints)}
     report = {"pairs_checked": 0, "hand_hand_kept": 0, "hand_table_kept": 0, "rejected": []}
     shapes = {}
     for g, r in hand_ids.items():

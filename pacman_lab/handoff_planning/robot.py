@@ -46,6 +46,7 @@ class VitoPlanner:
     object_radius: float = builders.CYLINDER_RADIUS
     object_height: float = builders.CYLINDER_HEIGHT
     limit_margin: float = IK_LIMIT_MARGIN  # rad, see ``ik`` and ``conversion.exchange_pose``
+    sr_joints: str = "twin"  # the SoftHands' soft-rolling joint model (``robots.softhand.SoftHand``)
     stats: dict = field(default_factory=lambda: {"ik_calls": 0, "ik_success": 0, "collision_checks": 0})
     _masks: dict = field(default_factory=dict, repr=False)
     _active: tuple | None = field(default=None, repr=False)
@@ -54,7 +55,12 @@ class VitoPlanner:
     def urdf(self) -> str:
         from pacman_lab.robots import vito
 
-        return vito.vito_urdf()
+        if self.sr_joints == "twin":
+            return vito.vito_urdf()
+        from pacman_lab.robots.softhand import softhand_urdf_fragment
+
+        return vito.vito_urdf(hands=lambda side, prefix, parent: softhand_urdf_fragment(
+            side, prefix, parent, sr_joints=self.sr_joints))
 
     @cached_property
     def kin(self):
