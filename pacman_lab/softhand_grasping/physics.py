@@ -33,16 +33,17 @@ class PhysicsParams:
         1/1000 s, 30 iterations; the single model 157 N). The single model's fingertips lie
         within 3.8 mm (the thumb 5.4 mm) of the twin's at full flexion.
       joint_armature = 1e-5 kg m^2 per finger joint: the reflected inertia of the tendon-driven
-        actuation, about a 10 g mass at 3 cm. Without it a drive's impulse on a 5 g link
-        reaches its spring force by about d dt / I of the gap per solver iteration (I ~ 1e-7 kg
-        m^2), so the grip depends on the step and the iteration count (at 1/250 s, 20
-        iterations: net force 71 N without, 173 N with it, on the cup; stable 11 / 15 of 24).
-      dt = 1/250 s, solver_position_iterations = 20, velocity 2 (TGS): 12.5-13.5x real time per
+        actuation, about a 10 g mass at 3 cm. Without it, by our estimate of PhysX's soft
+        drive constraint, a drive's impulse on a 5 g link closes only about I / (dt (E dt + d))
+        of its gap per solver iteration (5e-4 at 1/250 s with I ~ 1e-7 kg m^2; 0.05 with it),
+        so the grip depends on the step and the iteration count (measured at 1/250 s, 20
+        iterations, on the cup: net force 71 N without, 173 N with it; stable 11 / 15 of 24).
+      dt = 1/250 s, solver_position_iterations = 20, velocity 2 (TGS): 12.5-14.6x real time per
         core on the cup and pot, stable 15 / 13 of 24 against 14 / 15 at 1/1000 s, 30
         iterations (outcome agreement 0.88 / 0.83). The former setting (twin, no armature,
         1/500 s, 20 iterations) ran at 4x and agreed 0.75 / 0.79 with its own 1/1000 s run
-        (stable 5 / 0 against 11 / 5). 1/250 s with 10 iterations (20x) lost most pot grasps
-        (3 of 24). All of these are set here and can be changed per run.
+        (stable 5 / 0 against 11 / 5). 1/250 s with 10 iterations (19-23x) kept 10 / 10 of 24.
+        All of these are set here and can be changed per run.
       Explored and rejected (earlier sessions, twin model): fixed tendons for the twin joints
       (NaN at stiffness >= 5 without damping; 1.6 rad residual under load with it), convex
       parts capped at 32-64 vertices (no speed-up: the cost is the articulation), and the
