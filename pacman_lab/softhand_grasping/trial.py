@@ -83,6 +83,8 @@ def hand_for_q(q_full) -> SoftHand:
         if hand_model(sr).n_full == n:
             return hand_model(sr)
     raise ValueError(f"hand_for_q: no SoftHand model has {n} joints (33 twin, 19 single)")
+
+
 HAND_GROUPS = [1, 2, 0, 0]
 OBJECT_GROUPS = [2, 1 | 4, 0, 0]
 TABLE_GROUPS = [4, 2, 0, 0]
