@@ -256,3 +256,11 @@ def test_object_speed_is_measured_from_displacement(cylinder):
     fell = simulate_grasp(cylinder, _side_pose(gap=0.105), ph)
     # free fall over the last 0.1 s of phase 2, from rest 0.5 s earlier: ~4.4 m/s
     assert fell.object_speed > 3.0
+
+
+def test_hand_for_q_picks_the_model_by_joint_count():
+    from pacman_lab.softhand_grasping.trial import hand_for_q
+
+    assert hand_for_q(np.zeros(19)).sr_joints == "single" and hand_for_q(np.zeros(33)).sr_joints == "twin"
+    with pytest.raises(ValueError, match=r"hand_for_q: no SoftHand model has 20 joints \(33 twin, 19 single\)"):
+        hand_for_q(np.zeros(20))
