@@ -75,6 +75,9 @@ def test_single_sr_fingertips_follow_the_twin_chain():
     err = np.linalg.norm(tips["twin"] - tips["single"], axis=-1)
     assert np.max(err[0]) < 1e-9 and 0.002 < np.max(err[-1]) < 0.004 + 0.0015  # thumb: 5.4 mm measured
     assert np.all(err[1] < err[2] + 1e-12)
+    from pacman_lab.robots.softhand import FINGERS, single_sr_fingertip_offsets
+
+    np.testing.assert_allclose([single_sr_fingertip_offsets()[f] for f in FINGERS], err[-1], atol=1e-12)
 
 
 def test_write_is_deterministic(tmp_path):

@@ -235,7 +235,7 @@ def test_fidelity_summary_reads_the_benchmark(monkeypatch, tmp_path):
 
 
 def test_physics_params_reject_bad_model_names():
-    with pytest.raises(ValueError, match="PhysicsParams.sr_joints must be 'single' or 'twin', got 'triple'"):
+    with pytest.raises(ValueError, match=r"PhysicsParams.sr_joints must be one of \('twin', 'single'\), got 'triple'"):
         PhysicsParams(sr_joints="triple")
     with pytest.raises(ValueError, match="PhysicsParams.speed_window must be >= 0 s, got -1"):
         PhysicsParams(speed_window=-1)

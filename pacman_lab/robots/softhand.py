@@ -620,3 +620,24 @@ class SynergyDrive:
         qpos = np.asarray(self.articulation.get_qpos(), float).copy()
         qpos[self.index] = q_full
         self.articulation.set_qpos(qpos.astype(np.float32))
+
+
+def single_sr_fingertip_offsets(scale: float = 1.0) -> dict[str, float]:
+    """Distance (m) per finger between the fingertips of the single-joint and the twin SR model
+    (right hand, Pinocchio FK) with every flex joint at ``scale`` of its range and the
+    abductions at 0: the kinematic price of ``sr_joints="single"`` (``_single_sr``)."""
+    import pinocchio as pin
+
+    tips = {}
+    for sr, tip_x in (("twin", _TIP_LEN), ("single", _TIP_LEN + _SR_HALF_GAP / 2)):
+        h = SoftHand("right", prefix="h_", sr_joints=sr)
+        m = pin.buildModelFromXML(h.urdf())
+        d = m.createData()
+        qp = h.lower + scale * (h.upper - h.lower)
+        qp[~h.flex_mask] = 0.0
+        q = np.zeros(m.nq)
+        for n, v in zip(h.joint_names, h.expand(qp)):
+            q[m.joints[m.getJointId(n)].idx_q] = v
+        pin.framesForwardKinematics(m, d, q)
+        tips[sr] = {f: d.oMf[m.getFrameId(f"h_{f}_distal_link")].act(np.array([tip_x, 0.0, 0.0])) for f in FINGERS}
+    return {f: float(np.linalg.norm(tips["twin"][f] - tips["single"][f])) for f in FINGERS}

@@ -471,11 +471,16 @@ class Results:
                if share else "."))
         ph = self.params.physics
         if ph.sr_joints == "single":
+            from pacman_lab.robots.softhand import single_sr_fingertip_offsets
+
+            off = single_sr_fingertip_offsets()
+            long_ = max(v for f, v in off.items() if f != "thumb")
             lines.append(
                 "- **Soft-rolling joints.** Our hand closes each soft-rolling joint of the SoftHand as one revolute "
                 "joint of 0-90 deg midway between the two rolling axes (19 joints), where the paper's ADAMS model has "
                 "two joints and a virtual link per SR joint, kept equal by a gear wheel (A.1 Fig. 5). The fingertips "
-                "lie within 3.8 mm (the thumb 5.4 mm) of the two-joint chain's at full flexion. The two-joint model is kept "
+                f"lie within {1e3 * long_:.1f} mm (the thumb {1e3 * off['thumb']:.1f} mm) of the two-joint chain's at full "
+                "flexion. The two-joint model is kept "
                 "(`PhysicsParams(sr_joints='twin')`; Vito's hands in chapter 1.2.6 use it), but its 2.5 g virtual "
                 "links under stiff drives let PhysX deliver only a fraction of the synergy's squeeze at a usable "
                 f"step, and it costs 1.6x the stepping (`PhysicsParams` and `benchmarks/bench_softhand_fidelity.py`). "

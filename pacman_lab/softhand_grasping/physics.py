@@ -125,8 +125,10 @@ class PhysicsParams:
     net_force_steps: int = 10  # steps averaged for eq. 5 at the end
 
     def __post_init__(self):
-        if self.sr_joints not in ("single", "twin"):
-            raise ValueError(f"PhysicsParams.sr_joints must be 'single' or 'twin', got {self.sr_joints!r}")
+        from pacman_lab.robots.softhand import SR_JOINTS
+
+        if self.sr_joints not in SR_JOINTS:
+            raise ValueError(f"PhysicsParams.sr_joints must be one of {SR_JOINTS}, got {self.sr_joints!r}")
         if not self.speed_window >= 0:
             raise ValueError(f"PhysicsParams.speed_window must be >= 0 s, got {self.speed_window}")
 
