@@ -574,3 +574,21 @@ def test_single_joint_hands_carry_through_the_planner_and_geometry():
     q = geo.finger_q(np.full(19, 0.3))
     assert len(q) == 19 and all(n.startswith("left_hand_") for n in q)
     assert ed.synthesis_physics("single").sr_joints == "single" and ed.synthesis_physics().sr_joints == "twin"
+
+
+def test_robustness_summary_counts_runs_and_names_unknown_experiments():
+    import dataclasses
+
+    from pacman_lab.handoff_planning import chapter as ch
+
+    bad = dataclasses.replace(ch.Params.fast(), robustness_experiments=("exp9",))
+    with pytest.raises(ValueError, match=r"Params.robustness_experiments names unknown experiments \['exp9'\]"):
+        ch._robustness(None, None, bad, {}, progress=False)
+    # no other seeds: the main run is the only row; a failed run counts as outside the tolerance
+    p = dataclasses.replace(ch.Params.fast(), robustness_seeds=(), robustness_experiments=("exp1", "exp2"))
+    ex = {"position_error_m": 0.03, "angle_error_deg": 2.0, "segments_done": 16, "segments_total": 16, "success": False}
+    rb = ch._robustness(None, None, p, {"exp1": {"plan_names": ["a", "b"], "execution": ex}, "exp2": {"error": "no plan"}},
+                        progress=False)
+    assert rb["summary"]["exp1"] == {"runs": 1, "within_tolerance": 0, "median_error_m": 0.03}
+    assert rb["summary"]["exp2"]["runs"] == 0
+    assert "| exp1 | 0 | a -> b | 3.0 cm / 2 deg | 16 / 16 | no |" in ch.robustness_table(rb)

@@ -137,6 +137,16 @@ for name, html in results.scenes().items():
     display(show_html(html))
 """),
     md("""
+## Other seeds (beyond the paper)
+
+The seed sets the IK seed table, the exchange poses and RRT-Connect; the database stays. Each
+experiment of `params.robustness_experiments` is rerun with each of `params.robustness_seeds`,
+without animation: how often does the cylinder end within tolerance?
+"""),
+    code("""
+display(Markdown(results.tables()["robustness"]))
+"""),
+    md("""
 ## Results beside the paper
 """),
     code("""

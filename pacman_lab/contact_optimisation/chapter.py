@@ -32,7 +32,20 @@ LAMBDA_ON_FRACTION = 0.1  # time stepping: active when lambda_N > 0.1 lambda_ref
 # mumps_pivtol 1e-8 326 it but a worse optimum (f 4.92); max_soc 0 546 it, 68 s; monotone mu
 # capped at 1,500 it; mu_oracle probing 1,148 it; quality_function_max_section_steps 2 632 it;
 # adaptive_mu_globalization never-monotone-mode 443 it on disk_env but 1,277 (805 as set) on
-# disk_env_lift, and capsule_gripper capped at 1,500 either way.
+# disk_env_lift, and capsule_gripper capped at 1,500 either way. Also not kept (disk_env fine stage
+# unless said): MUMPS without its own scaling (mumps_scaling 0, mumps_permuting_scaling 0) keeps
+# the 597 iterations at 2/3 of the cost each (disk_env_lift: 712 at 88 instead of 805 at 138 ms),
+# but in the whole paper run disk_three then stops at the cap (153 s) and capsule_gripper takes
+# 184 s instead of 119 (disk_env 68 s, disk_env_lift 77, disk_three_ts 98); mu_oracle loqo and a
+# limited-memory Hessian stop at the cap; nlp_scaling_method none 608 it; a final funnel penalty
+# of 1e3 or 1e4 instead of 1e5: 887 it (slack left, 7.7 mm/s) or 553 it; a 1e-2 sigma^2 cost
+# (curvature for the friction of open contacts) 1,316 it; perturb_dec_fact 0.9 (fewer inertia
+# trials) 684 it, and disk_env_lift capped; an intermediate level (40, 90, 180)
+# 358 + 576 it. The interpolated guess is far from feasible (eq. 6 rows up to 15 scaled): eq. 7
+# made consistent with the interpolated gaps raises the dynamics' residual to 279. The whole
+# homotopy at the fine N: capsule_gripper stops at the cap in its first stage (rho = 1),
+# disk_three_ts succeeds in 1,286 + 78 + 206 iterations (170 s). capsule_gripper's last stage at
+# N = 160 also stops at the cap from an N = 40 solution (1,267 it there) and through N = 80.
 FINE_STAGE_IPOPT = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6,
                     "ipopt.slack_bound_push": 1e-6, "ipopt.slack_bound_frac": 1e-6}
 

@@ -87,6 +87,11 @@ class Params:
     # 25 cm and 85 cm. Re-tuning the grasps for it is open work.
     hand_sr_joints: str = "twin"
     hand_joint_armature: float = 0.0
+    # beyond the paper: the executions rerun with these seeds (the IK seed table, the exchange
+    # poses and RRT-Connect change; the database does not), without animation, to show how often
+    # each experiment ends within tolerance (``Results.robustness``); () : none
+    robustness_seeds: tuple[int, ...] = (1, 2, 3, 4)
+    robustness_experiments: tuple[str, ...] = ("exp1", "exp2")
 
     @classmethod
     def paper(cls) -> "Params":
@@ -96,7 +101,8 @@ class Params:
     @classmethod
     def fast(cls) -> "Params":
         """Same code path; fewer random databases and grasp azimuths (arm speeds as in paper mode)."""
-        return cls(random_databases=25, azimuths_deg=(90.0, 270.0), ompl_time_limit=5.0)
+        return cls(random_databases=25, azimuths_deg=(90.0, 270.0), ompl_time_limit=5.0, robustness_seeds=(1,),
+                   robustness_experiments=("exp1",))
 
 
 def resting(kind: str, x: float, y: float, yaw_deg: float, table_z: float) -> np.ndarray:
@@ -114,6 +120,7 @@ class Results:
     experiment_db: dict = field(default_factory=dict)
     experiments: dict = field(default_factory=dict)
     quality: dict = field(default_factory=dict)
+    robustness: dict = field(default_factory=dict)
     timings: dict = field(default_factory=dict)
     _figs: dict = field(default_factory=dict, repr=False)
     _scenes: dict = field(default_factory=dict, repr=False)
@@ -124,7 +131,7 @@ class Results:
     def to_dict(self) -> dict:
         return _clean({"params": self.params, "fig4": self.fig4, "random_check": self.random_check,
                        "experiment_db": self.experiment_db, "experiments": self.experiments, "quality": self.quality,
-                       "timings": self.timings})
+                       "robustness": self.robustness, "timings": self.timings})
 
     def comparisons(self) -> list[Comparison]:
         f4 = self.fig4
@@ -171,6 +178,7 @@ class Results:
                     for name, e in self.experiments.items() for l in (e.get("execution") or {}).get("legs", [])]
         out["legs"] = markdown_table(["experiment", "leg", "step", "object deviation at the end (cm)", "worst (cm)",
                                       f"<= {100 * TOL_POSITION:.0f} cm"], leg_rows)
+        out["robustness"] = robustness_table(self.robustness)
         out["fig4_plans"] = markdown_table(
             ["figure", "start", "target", "plan", "cost", "independent check"],
             [[k, self.fig4[k]["start"], self.fig4[k]["target"], " -> ".join(self.fig4[k]["states"]), self.fig4[k]["cost"],
@@ -219,6 +227,9 @@ class Results:
                       f"off the planned pose (<= {100 * TOL_POSITION:.0f} cm)"] = leg["end_deviation_m"] <= TOL_POSITION
                 c[f"measured: {name} final error {100 * ex['position_error_m']:.1f} cm, {ex['angle_error_deg']:.1f} deg "
                   f"(<= {100 * TOL_POSITION:.0f} cm, {TOL_ANGLE_DEG:.0f} deg)"] = bool(ex.get("success"))
+        for name, sm in self.robustness.get("summary", {}).items():
+            c[f"measured: {name} ends within {100 * TOL_POSITION:.0f} cm / {TOL_ANGLE_DEG:.0f} deg with every seed "
+              f"({sm['within_tolerance']} of {sm['runs']})"] = sm["runs"] > 0 and sm["within_tolerance"] == sm["runs"]
         return c
 
     def discussion(self) -> str:
@@ -274,6 +285,14 @@ class Results:
                     if rp:
                         s += f" Re-planning from the observed pose: {rp}."
             lines.append(s)
+        rb = self.robustness.get("summary", {})
+        if rb:
+            lines.append(
+                "**Other seeds.** The seed sets the IK seed table, the exchange poses and RRT-Connect; the database "
+                "stays. Over the seeds " + ", ".join(str(x) for x in sorted({r["seed"] for r in self.robustness["runs"]}))
+                + ": " + "; ".join(f"{n} ends within tolerance in {sm['within_tolerance']} of {sm['runs']} runs "
+                                   f"(median error {100 * sm['median_error_m']:.1f} cm)" for n, sm in rb.items())
+                + "; the robustness table lists each run.")
         lines.append(
             "**Differences.** Our table is centred in front of the robot (the MODEL-FACTS table centre leaves the "
             "original Left workspace off the table); the workspaces are narrowed to where both arms are dexterous. "
@@ -307,6 +326,106 @@ class Results:
             "completes. What remains is the last release: opening on the lying can pushes it about 3.6 cm and "
             "turns it 10 deg.")
         return "\n\n".join(lines)
+
+
+def _plan_and_execute(name: str, snap, G, robot, params: Params, seed: int, execute: bool, record: bool, log):
+    """One experiment of Sec. VI-B: Cartesian start/target to a Dijkstra plan (IK re-planning),
+    RRT-Connect scripts and, if ``execute``, the SAPIEN run. Returns (record, ExecResult or None)."""
+    from . import execution
+
+    spec = EXPERIMENTS[name]
+    e: dict = {}
+    T_s = resting(spec["kind"], *spec["start"], robot.table_z)
+    T_g = resting(spec["kind"], *spec["goal"], robot.table_z)
+    try:
+        s, g = conversion.cartesian_to_semantic(snap, T_s), conversion.cartesian_to_semantic(snap, T_g)
+        # the cylinder is symmetric end over end: standing on its top face is the same
+        # physical target as standing on its bottom face (Sec. VI-B, Exp. 1: the left
+        # hand takes it from the bottom and puts it down "with a similar orientation",
+        # which Fig. 4's transitions allow only onto the face the hand does not cover)
+        g, T_g = _nearest_symmetric_goal(G, snap, s, g, T_g)
+        t = time.perf_counter()
+        cp = conversion.plan_and_convert(G, snap, robot, s, g, T_s, T_g, seed=seed, end_over_end=True)
+    except (conversion.ConversionError, planner.NoPathError) as err:
+        e["error"] = str(err)
+        log(f"[A.6] {name}: {err}")
+        return e, None
+    e.update({"start": str(s), "goal": str(g), "convert_time_s": time.perf_counter() - t,
+              "plan_states": [list(x) for x in cp.plan.states],
+              "plan_names": [f"{snap.grasps[x.g].name}/{snap.workspaces[x.w].name}" for x in cp.plan.states],
+              "cost": cp.plan.cost, "replans": cp.plan.replans,
+              "removed_arcs": [[str(a), str(b)] for a, b in cp.plan.removed_arcs],
+              "uses_table": cp.plan.uses_intermediate(builders.TABLE),
+              "behaviour": _behaviour(snap, cp.plan.states),
+              "exchanges": [ex.to_dict() for ex in cp.exchanges], "_cp": cp})
+    log(f"[A.6] {name}: {' -> '.join(e['plan_names'])} ({cp.plan.replans} re-plans, {e['convert_time_s']:.1f} s)")
+    if not execute:
+        return e, None
+    t = time.perf_counter()
+    try:
+        script = execution.build_script(snap, robot, cp, time_limit=params.ompl_time_limit, seed=seed)
+    except execution.MotionPlanningError as err:
+        e["script_error"] = str(err)
+        log(f"[A.6] {name}: {err}")
+        return e, None
+    e["script_time_s"] = time.perf_counter() - t
+    e["segments"] = [sg.to_dict() for sg in script.segments]
+    log(f"[A.6] {name}: {len(script.segments)} segments from RRT-Connect in {e['script_time_s']:.1f} s")
+    xp = execution.ExecParams(dt=params.exec_dt, joint_speed=params.joint_speed,
+                              hand_joint_armature=params.hand_joint_armature)
+    r = execution.execute(script, robot, xp, record=record)
+    e["execution"] = r.to_dict()
+    e["_track"] = r.object_track
+    return e, r
+
+
+def robustness_table(robustness: dict) -> str:
+    """Markdown table of ``Results.robustness``: one row per (experiment, seed) run."""
+    from pacman_lab.core.tables import markdown_table
+
+    return markdown_table(
+        ["experiment", "seed", "plan", "final error", "segments", f"<= {100 * TOL_POSITION:.0f} cm / {TOL_ANGLE_DEG:.0f} deg"],
+        [[r["experiment"], r["seed"], " -> ".join(r["plan_names"]) or r["error"] or "-",
+          f"{100 * r['position_error_m']:.1f} cm / {r['angle_error_deg']:.0f} deg" if r["executed"] else "-",
+          f"{r['segments_done']} / {r['segments_total']}" if r["executed"] else "-",
+          "yes" if r["success"] else "no"] for r in robustness.get("runs", [])])
+
+
+def _robust_row(name: str, seed: int, e: dict) -> dict:
+    ex = e.get("execution")
+    return {"experiment": name, "seed": seed, "plan_names": e.get("plan_names", []),
+            "error": e.get("error") or e.get("script_error"), "executed": bool(ex),
+            "position_error_m": ex["position_error_m"] if ex else float("nan"),
+            "angle_error_deg": ex["angle_error_deg"] if ex else float("nan"),
+            "segments_done": ex["segments_done"] if ex else 0, "segments_total": ex["segments_total"] if ex else 0,
+            "success": bool(ex and ex["success"])}
+
+
+def _robustness(snap, G, params: Params, experiments: dict, progress: bool) -> dict:
+    """Beyond the paper: the experiments of ``params.robustness_experiments`` rerun with each of
+    ``params.robustness_seeds`` (see there); the main run counts as its seed's run."""
+    from tqdm.auto import tqdm
+
+    from .robot import VitoPlanner
+
+    unknown = sorted(set(params.robustness_experiments) - set(EXPERIMENTS))
+    if unknown:
+        raise ValueError(f"Params.robustness_experiments names unknown experiments {unknown}; known: {sorted(EXPERIMENTS)}")
+    runs = [_robust_row(name, params.seed, experiments[name]) for name in params.robustness_experiments
+            if experiments.get(name, {}).get("execution")]
+    jobs = [(name, sd) for name in params.robustness_experiments for sd in params.robustness_seeds if sd != params.seed]
+    for name, sd in tqdm(jobs, desc="[A.6] other seeds", disable=not progress or not jobs):
+        robot = VitoPlanner(seed=sd, sr_joints=params.hand_sr_joints)
+        e, _ = _plan_and_execute(name, snap, G, robot, params, sd, True, False, lambda *a, **k: None)
+        runs.append(_robust_row(name, sd, e))
+    runs.sort(key=lambda r: (r["experiment"], r["seed"]))
+    summary = {}
+    for name in params.robustness_experiments:
+        rows = [r for r in runs if r["experiment"] == name]
+        errs = [r["position_error_m"] for r in rows if r["executed"]]
+        summary[name] = {"runs": len(rows), "within_tolerance": sum(r["success"] for r in rows),
+                         "median_error_m": float(np.median(errs)) if errs else float("nan")}
+    return {"runs": runs, "summary": summary}
 
 
 def _release_yield_force() -> str:
@@ -426,7 +545,7 @@ def _nearest_symmetric_goal(G, snap, s, g, T_g):
 def run(params: Params, out: Path | None = None, progress: bool = True) -> Results:
     import tempfile
 
-    from . import execution, experiment_db
+    from . import experiment_db
     from .robot import VitoPlanner
 
     t_all = time.perf_counter()
@@ -459,64 +578,28 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> Resul
         robot = VitoPlanner(seed=params.seed, sr_joints=params.hand_sr_joints)
         G = graph.build_graph(snap, costs)
         for name in params.plan_experiments:
-            spec = EXPERIMENTS[name]
-            e: dict = {}
+            e, r = _plan_and_execute(name, snap, G, robot, params, params.seed, name in params.execute_experiments,
+                                     params.record_animation, log)
             res.experiments[name] = e
-            T_s = resting(spec["kind"], *spec["start"], robot.table_z)
-            T_g = resting(spec["kind"], *spec["goal"], robot.table_z)
-            try:
-                s, g = conversion.cartesian_to_semantic(snap, T_s), conversion.cartesian_to_semantic(snap, T_g)
-                # the cylinder is symmetric end over end: standing on its top face is the same
-                # physical target as standing on its bottom face (Sec. VI-B, Exp. 1: the left
-                # hand takes it from the bottom and puts it down "with a similar orientation",
-                # which Fig. 4's transitions allow only onto the face the hand does not cover)
-                g, T_g = _nearest_symmetric_goal(G, snap, s, g, T_g)
-                t = time.perf_counter()
-                cp = conversion.plan_and_convert(G, snap, robot, s, g, T_s, T_g, seed=params.seed, end_over_end=True)
-            except (conversion.ConversionError, planner.NoPathError) as err:
-                e["error"] = str(err)
-                log(f"[A.6] {name}: {err}")
+            if r is None:
                 continue
-            e.update({"start": str(s), "goal": str(g), "convert_time_s": time.perf_counter() - t,
-                      "plan_states": [list(x) for x in cp.plan.states],
-                      "plan_names": [f"{snap.grasps[x.g].name}/{snap.workspaces[x.w].name}" for x in cp.plan.states],
-                      "cost": cp.plan.cost, "replans": cp.plan.replans,
-                      "removed_arcs": [[str(a), str(b)] for a, b in cp.plan.removed_arcs],
-                      "uses_table": cp.plan.uses_intermediate(builders.TABLE),
-                      "behaviour": _behaviour(snap, cp.plan.states),
-                      "exchanges": [ex.to_dict() for ex in cp.exchanges], "_cp": cp})
-            log(f"[A.6] {name}: {' -> '.join(e['plan_names'])} ({cp.plan.replans} re-plans, {e['convert_time_s']:.1f} s)")
-            if name not in params.execute_experiments:
-                continue
-            t = time.perf_counter()
-            try:
-                script = execution.build_script(snap, robot, cp, time_limit=params.ompl_time_limit, seed=params.seed)
-            except execution.MotionPlanningError as err:
-                e["script_error"] = str(err)
-                log(f"[A.6] {name}: {err}")
-                continue
-            e["script_time_s"] = time.perf_counter() - t
-            e["segments"] = [sg.to_dict() for sg in script.segments]
-            log(f"[A.6] {name}: {len(script.segments)} segments from RRT-Connect in {e['script_time_s']:.1f} s")
-            xp = execution.ExecParams(dt=params.exec_dt, joint_speed=params.joint_speed,
-                                      hand_joint_armature=params.hand_joint_armature)
-            r = execution.execute(script, robot, xp, record=params.record_animation)
-            e["execution"] = r.to_dict()
-            e["_track"] = r.object_track
             if r.html:
                 res._scenes[name] = r.html
             log(f"[A.6] {name}: object {100 * r.position_error:.1f} cm / {np.rad2deg(r.angle_error):.0f} deg from target "
                 f"({'success' if r.success else 'failure'}), {r.sim_time:.0f} s simulated in {r.wall_time:.0f} s")
             if r.monitor_events and params.monitor_replan:
                 T_obs = np.asarray(r.monitor_events[0]["observed"], float)
+                cp = e["_cp"]
                 try:
                     s2 = conversion.cartesian_to_semantic(snap, T_obs)
-                    p2 = conversion.plan_and_convert(G, snap, robot, s2, g, T_obs, T_g, seed=params.seed, end_over_end=True)
+                    p2 = conversion.plan_and_convert(G, snap, robot, s2, cp.plan.states[-1], T_obs, cp.T_goal,
+                                                     seed=params.seed, end_over_end=True)
                     e["replan_from_observed"] = f"{s2} -> " + " -> ".join(
                         f"{snap.grasps[x.g].name}/{snap.workspaces[x.w].name}" for x in p2.plan.states[1:])
                 except (conversion.ConversionError, planner.NoPathError) as err:
                     e["replan_from_observed"] = f"no plan from the observed pose ({err})"
                 log(f"[A.6] {name}: monitor re-plan: {e['replan_from_observed']}")
+        res.robustness = _robustness(snap, G, params, res.experiments, progress)
     res.timings["total_s"] = time.perf_counter() - t_all
     _make_figures(res)
     if out is not None:
