@@ -314,38 +314,6 @@ def test_ik_failure_removes_the_arc_and_dijkstra_reruns(fig4):
         conversion.plan_and_convert(G, fig4, _FakeArms(ceiling=-1.0), *FIG7, T_s, T_g)
 
 
-
-def test_conversion_tries_another_exchange_for_the_previous_transition(fig4, monkeypatch):
-    """A transition with no exchange first makes the previous transition take another candidate pose."""
-    arms = _FakeArms(ceiling=10.0)
-    p = planner.plan(graph.build_graph(fig4), *FIG7)
-    trans = [s for s in conversion.simplify(p.states) if s.kind == "transition"]
-    assert len(trans) >= 2 and arms.movable(trans[0].dst.e)
-    mark = int(arms.arm_index[trans[0].dst.e][0])  # the first exchange's pose index, kept in its arm's q
-    calls = []
-
-    def fake_exchange(db, robot, step, q, rng, fixed_T=None, extra_hands=(), T_ref=None, carry_from=None,
-                      end_over_end=False, skip=frozenset()):
-        calls.append((trans.index(step), sorted(skip)))
-        k = min(set(range(6)) - set(skip))
-        if step == trans[1] and q[mark] != 1.0:
-            return None  # reachable only from the first transition's second candidate
-        qq = q.copy()
-        if step == trans[0]:
-            qq[mark] = k
-        return conversion.Exchange(step, np.eye(4) if fixed_T is None else fixed_T, qq, {}, k + 1, {})
-
-    monkeypatch.setattr(conversion, "exchange_pose", fake_exchange)
-    T_s = _resting(fig4, 3, -0.85, 0.35, 0.0)
-    T_g = _resting(fig4, 3, -0.85, -0.35, 0.0)
-    cp, bad = conversion.semantic_to_cartesian(fig4, arms, p, T_s, T_g)
-    assert bad is None and cp.exchanges[0].tries == 2 and len(cp.exchanges) == len(trans)
-    assert calls[:4] == [(0, []), (1, []), (0, [0]), (1, [])]
-    calls.clear()
-    cp, bad = conversion.semantic_to_cartesian(fig4, arms, p, T_s, T_g, alternatives=0)
-    assert cp is None and bad == (trans[1].src, trans[1].dst) and calls == [(0, []), (1, [])]
-
-
 def test_hand_to_hand_exchange_pose_is_035_above_the_table(fig4):
     arms = _FakeArms(ceiling=10.0)
     step = conversion.Step("transition", State(RIGHT, 7, 2), State(LEFT, 5, 2))

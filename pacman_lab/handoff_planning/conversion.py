@@ -315,7 +315,7 @@ def _azimuths(n: int) -> np.ndarray:
 def exchange_pose(db: Snapshot, robot: DualArm, step: Step, q: np.ndarray, rng, fixed_T: np.ndarray | None = None,
                   extra_hands: list[tuple[int, int]] = (), max_tries: int = 12,
                   T_ref: np.ndarray | None = None, carry_from: np.ndarray | None = None,
-                  end_over_end: bool = False, skip: frozenset[int] = frozenset()) -> Exchange | None:
+                  end_over_end: bool = False) -> Exchange | None:
     """Object pose + IK for a transition ``step`` (None if the local IK search fails).
 
     ``fixed_T``: the object does not move (initial or target pose, or resting where it was
@@ -328,8 +328,7 @@ def exchange_pose(db: Snapshot, robot: DualArm, step: Step, q: np.ndarray, rng, 
     object is also symmetric under a half turn about a diameter (a cylinder): the same
     physical pose is tried with its frame turned over too, which takes the same grasp with the
     hand turned round (measured, exp2: every right-hand pick of the lying can had a joint
-    within 0.03 rad of its limit, and no straight carry left from there). ``skip``: candidate
-    poses not to use (their index, ``Exchange.tries - 1``), for a search of alternatives."""
+    within 0.03 rad of its limit, and no straight carry left from there)."""
     hands = [(s.e, s.g) for s in (step.src, step.dst) if robot.movable(s.e)]
     table = [s for s in (step.src, step.dst) if not robot.movable(s.e)]
     w = db.workspaces[step.dst.w]
@@ -369,8 +368,6 @@ def exchange_pose(db: Snapshot, robot: DualArm, step: Step, q: np.ndarray, rng, 
             poses.append(T)
     best = None
     for k, T in enumerate(poses):
-        if k in skip:
-            continue
         qq = q.copy()
         q_app = {}
         ok = True
@@ -428,25 +425,19 @@ def _limit_margin(robot, q, arms) -> float:
 
 
 def semantic_to_cartesian(db: Snapshot, robot: DualArm, p: Plan, T_start: np.ndarray, T_goal: np.ndarray,
-                          seed: int = 0, end_over_end: bool = False,
-                          alternatives: int = 4) -> tuple[CartesianPlan | None, tuple[State, State] | None]:
-    """Convert a plan; returns (plan, None) or (None, failing arc) for re-planning.
-
-    Each transition's exchange depends on the previous one (the arms' configurations, the carry's
-    start, where the object was put down). When a transition finds no exchange, the previous
-    transition's exchange is solved again with up to ``alternatives`` other candidate poses
-    before the failing arc is reported (measured, exp2: with the IK seed tables of seeds 3-5 the
-    first pick's IK branch left no straight carry to the put-down, and the arc's removal left no
-    path). A plan that converts without it is unchanged.
-    """
+                          seed: int = 0, end_over_end: bool = False) -> tuple[CartesianPlan | None, tuple[State, State] | None]:
+    """Convert a plan; returns (plan, None) or (None, failing arc) for re-planning."""
     rng = np.random.default_rng(seed)
     steps = simplify(p.states)
-    state = {"q": robot.home(), "T": T_start.copy(), "moved": False, "carry_from": None}
-
-    def solve(i: int, st_in: dict, skip: frozenset[int]):
-        """The exchange of transition step ``i`` from ``st_in`` and the state after it (or None)."""
-        st = steps[i]
-        q, T_cur, moved, carry_from = st_in["q"], st_in["T"], st_in["moved"], st_in["carry_from"]
+    q = robot.home()
+    T_cur = T_start.copy()
+    moved = False  # has the object left its last known resting pose?
+    carry_from = None  # configuration where the holding hand starts its next carry
+    exchanges = []
+    for i, st in enumerate(steps):
+        if st.kind == "move":
+            moved = True
+            continue
         last_into_goal = st.dst == p.states[-1]
         src_table, dst_table = not robot.movable(st.src.e), not robot.movable(st.dst.e)
         if last_into_goal:
@@ -462,46 +453,17 @@ def semantic_to_cartesian(db: Snapshot, robot: DualArm, p: Plan, T_start: np.nda
         if fixed is None and dst_table and nxt is not None and nxt.kind == "transition":
             extra = [(nxt.dst.e, nxt.dst.g)] if robot.movable(nxt.dst.e) else []
         ex = exchange_pose(db, robot, st, q, rng, fixed_T=fixed, extra_hands=extra, T_ref=T_cur,
-                           carry_from=carry_from if robot.movable(st.src.e) else None, end_over_end=end_over_end,
-                           skip=skip)
-        if ex is None:
-            return None, None
-        out = {"q": ex.q.copy(), "T": ex.T_obj, "moved": False, "carry_from": None}
-        if robot.movable(st.dst.e):  # the new holder carries it on from here (after the lift, from the table)
-            lift = ex.lines.get(st.dst.e, {}).get("lift")
-            out["carry_from"] = lift[-1].copy() if lift is not None else ex.q.copy()
-        if robot.movable(st.src.e):  # the giving hand lets go and its arm goes back home
-            out["q"][robot.arm_index[st.src.e]] = robot.home()[robot.arm_index[st.src.e]]
-        return ex, out
-
-    exchanges: list[Exchange] = []
-    before: list[dict] = []  # the state before each exchange (for a second try of it)
-    prev_i = None  # step index of the last transition solved
-    for i, st in enumerate(steps):
-        if st.kind == "move":
-            state = dict(state, moved=True)
-            continue
-        state_in = state
-        ex, out = solve(i, state_in, frozenset())
-        if ex is None and prev_i is not None:
-            # another exchange for the previous transition, then this one again
-            used = {exchanges[-1].tries - 1}
-            for _ in range(alternatives):
-                ex_p, out_p = solve(prev_i, before[-1], frozenset(used))
-                if ex_p is None:
-                    break
-                used.add(ex_p.tries - 1)
-                moved = any(steps[j].kind == "move" for j in range(prev_i + 1, i))
-                state_in = dict(out_p, moved=moved)
-                ex, out = solve(i, state_in, frozenset())
-                if ex is not None:
-                    exchanges[-1] = ex_p
-                    break
+                           carry_from=carry_from if robot.movable(st.src.e) else None, end_over_end=end_over_end)
         if ex is None:
             return None, (st.src, st.dst)
         exchanges.append(ex)
-        before.append(state_in)
-        state, prev_i = out, i
+        q, T_cur, moved = ex.q.copy(), ex.T_obj, False
+        carry_from = None
+        if robot.movable(st.dst.e):  # the new holder carries it on from here (after the lift, from the table)
+            lift = ex.lines.get(st.dst.e, {}).get("lift")
+            carry_from = lift[-1].copy() if lift is not None else ex.q.copy()
+        if robot.movable(st.src.e):  # the giving hand lets go and its arm goes back home
+            q[robot.arm_index[st.src.e]] = robot.home()[robot.arm_index[st.src.e]]
     return CartesianPlan(p, steps, exchanges, T_start, T_goal), None
 
 
