@@ -592,3 +592,5 @@ def test_robustness_summary_counts_runs_and_names_unknown_experiments():
     assert rb["summary"]["exp1"] == {"runs": 1, "within_tolerance": 0, "median_error_m": 0.03}
     assert rb["summary"]["exp2"]["runs"] == 0
     assert "| exp1 | 0 | a -> b | 3.0 cm / 2 deg | 16 / 16 | no |" in ch.robustness_table(rb)
+    row = ch._robust_row("exp2", 3, {"plan_names": ["a"], "script_error": "RRT-Connect found no path"})
+    assert "| exp2 | 3 | a | not executed: RRT-Connect found no path | - | no |" in ch.robustness_table({"runs": [row]})

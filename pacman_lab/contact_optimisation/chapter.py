@@ -46,6 +46,11 @@ LAMBDA_ON_FRACTION = 0.1  # time stepping: active when lambda_N > 0.1 lambda_ref
 # homotopy at the fine N: capsule_gripper stops at the cap in its first stage (rho = 1),
 # disk_three_ts succeeds in 1,286 + 78 + 206 iterations (170 s). capsule_gripper's last stage at
 # N = 160 also stops at the cap from an N = 40 solution (1,267 it there) and through N = 80.
+# Why it stalls (print_level 5): its interpolated guess is infeasible (5.5 scaled, eq. 8b rows)
+# and far from optimal (f 192, the N = 20 optimum 0.74); IPOPT spends ~330 iterations in its
+# restoration phase, leaves it at f 1.6e5 and then stays at mu 1e-4 (monotone) with a Hessian
+# regularisation of 1e2-1e4 (the complementarity penalty rho a b is a saddle), creeping down to
+# f 3e4 at the cap; mu_init 0.1 or 0.01 there ends at the cap too, at f 17 or 31.
 FINE_STAGE_IPOPT = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6,
                     "ipopt.slack_bound_push": 1e-6, "ipopt.slack_bound_frac": 1e-6}
 

@@ -386,7 +386,8 @@ def robustness_table(robustness: dict) -> str:
     return markdown_table(
         ["experiment", "seed", "plan", "final error", "segments", f"<= {100 * TOL_POSITION:.0f} cm / {TOL_ANGLE_DEG:.0f} deg"],
         [[r["experiment"], r["seed"], " -> ".join(r["plan_names"]) or r["error"] or "-",
-          f"{100 * r['position_error_m']:.1f} cm / {r['angle_error_deg']:.0f} deg" if r["executed"] else "-",
+          f"{100 * r['position_error_m']:.1f} cm / {r['angle_error_deg']:.0f} deg" if r["executed"]
+          else f"not executed: {r['error']}" if r["error"] and r["plan_names"] else "-",
           f"{r['segments_done']} / {r['segments_total']}" if r["executed"] else "-",
           "yes" if r["success"] else "no"] for r in robustness.get("runs", [])])
 
