@@ -583,11 +583,11 @@ def test_robustness_summary_counts_runs_and_names_unknown_experiments():
 
     bad = dataclasses.replace(ch.Params.fast(), robustness_experiments=("exp9",))
     with pytest.raises(ValueError, match=r"Params.robustness_experiments names unknown experiments \['exp9'\]"):
-        ch._robustness(None, None, bad, {}, progress=False)
+        ch._robustness(None, bad, {}, progress=False)
     # no other seeds: the main run is the only row; a failed run counts as outside the tolerance
     p = dataclasses.replace(ch.Params.fast(), robustness_seeds=(), robustness_experiments=("exp1", "exp2"))
     ex = {"position_error_m": 0.03, "angle_error_deg": 2.0, "segments_done": 16, "segments_total": 16, "success": False}
-    rb = ch._robustness(None, None, p, {"exp1": {"plan_names": ["a", "b"], "execution": ex}, "exp2": {"error": "no plan"}},
+    rb = ch._robustness(None, p, {"exp1": {"plan_names": ["a", "b"], "execution": ex}, "exp2": {"error": "no plan"}},
                         progress=False)
     assert rb["summary"]["exp1"] == {"runs": 1, "within_tolerance": 0, "median_error_m": 0.03}
     assert rb["summary"]["exp2"]["runs"] == 0

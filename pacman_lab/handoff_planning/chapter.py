@@ -92,6 +92,7 @@ class Params:
     # each experiment ends within tolerance (``Results.robustness``); () : none
     robustness_seeds: tuple[int, ...] = (1, 2, 3, 4)
     robustness_experiments: tuple[str, ...] = ("exp1", "exp2")
+    robustness_workers: int = 2  # processes running those reruns side by side (they are independent)
 
     @classmethod
     def paper(cls) -> "Params":
@@ -402,23 +403,36 @@ def _robust_row(name: str, seed: int, e: dict) -> dict:
             "success": bool(ex and ex["success"])}
 
 
-def _robustness(snap, G, params: Params, experiments: dict, progress: bool) -> dict:
+def _robust_job(job: tuple) -> dict:
+    """One rerun of ``_robustness`` (top level: it runs in a worker process)."""
+    from .robot import VitoPlanner
+
+    name, sd, db_path, params = job
+    snap = database.load(db_path)
+    G = graph.build_graph(snap, ArcCosts(params.type1_weight, params.type2_weight))
+    robot = VitoPlanner(seed=sd, sr_joints=params.hand_sr_joints)
+    e, _ = _plan_and_execute(name, snap, G, robot, params, sd, True, False, lambda *a, **k: None)
+    return _robust_row(name, sd, e)
+
+
+def _robustness(db_path: Path, params: Params, experiments: dict, progress: bool) -> dict:
     """Beyond the paper: the experiments of ``params.robustness_experiments`` rerun with each of
-    ``params.robustness_seeds`` (see there); the main run counts as its seed's run."""
+    ``params.robustness_seeds`` (see there) on the experiment database at ``db_path``, in up to
+    ``params.robustness_workers`` processes; the main run counts as its seed's run."""
     from tqdm.auto import tqdm
 
-    from .robot import VitoPlanner
+    from pacman_lab.sim.batch import map_in_processes
 
     unknown = sorted(set(params.robustness_experiments) - set(EXPERIMENTS))
     if unknown:
         raise ValueError(f"Params.robustness_experiments names unknown experiments {unknown}; known: {sorted(EXPERIMENTS)}")
     runs = [_robust_row(name, params.seed, experiments[name]) for name in params.robustness_experiments
             if experiments.get(name, {}).get("execution")]
-    jobs = [(name, sd) for name in params.robustness_experiments for sd in params.robustness_seeds if sd != params.seed]
-    for name, sd in tqdm(jobs, desc="[A.6] other seeds", disable=not progress or not jobs):
-        robot = VitoPlanner(seed=sd, sr_joints=params.hand_sr_joints)
-        e, _ = _plan_and_execute(name, snap, G, robot, params, sd, True, False, lambda *a, **k: None)
-        runs.append(_robust_row(name, sd, e))
+    jobs = [(name, sd, db_path, params) for name in params.robustness_experiments for sd in params.robustness_seeds
+            if sd != params.seed]
+    for row in tqdm(map_in_processes(_robust_job, jobs, params.robustness_workers), total=len(jobs),
+                    desc="[A.6] other seeds", disable=not progress or not jobs):
+        runs.append(row)
     runs.sort(key=lambda r: (r["experiment"], r["seed"]))
     summary = {}
     for name in params.robustness_experiments:
@@ -600,7 +614,9 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> Resul
                 except (conversion.ConversionError, planner.NoPathError) as err:
                     e["replan_from_observed"] = f"no plan from the observed pose ({err})"
                 log(f"[A.6] {name}: monitor re-plan: {e['replan_from_observed']}")
-        res.robustness = _robustness(snap, G, params, res.experiments, progress)
+        t = time.perf_counter()
+        res.robustness = _robustness(db_path, params, res.experiments, progress)
+        res.timings["robustness_s"] = time.perf_counter() - t
     res.timings["total_s"] = time.perf_counter() - t_all
     _make_figures(res)
     if out is not None:
