@@ -584,13 +584,16 @@ def test_robustness_summary_counts_runs_and_names_unknown_experiments():
     bad = dataclasses.replace(ch.Params.fast(), robustness_experiments=("exp9",))
     with pytest.raises(ValueError, match=r"Params.robustness_experiments names unknown experiments \['exp9'\]"):
         ch._robustness(None, bad, {}, progress=False)
-    # no other seeds: the main run is the only row; a failed run counts as outside the tolerance
+    # no other seeds: the main run is the only row; a failed run, or a plan that failed, counts as
+    # outside the tolerance
     p = dataclasses.replace(ch.Params.fast(), robustness_seeds=(), robustness_experiments=("exp1", "exp2"))
     ex = {"position_error_m": 0.03, "angle_error_deg": 2.0, "segments_done": 16, "segments_total": 16, "success": False}
     rb = ch._robustness(None, p, {"exp1": {"plan_names": ["a", "b"], "execution": ex}, "exp2": {"error": "no plan"}},
                         progress=False)
     assert rb["summary"]["exp1"] == {"runs": 1, "within_tolerance": 0, "median_error_m": 0.03}
-    assert rb["summary"]["exp2"]["runs"] == 0
+    sm2 = rb["summary"]["exp2"]
+    assert sm2["runs"] == 1 and sm2["within_tolerance"] == 0 and np.isnan(sm2["median_error_m"])
+    assert rb["runs"][1]["error"] == "no plan"
     assert "| exp1 | 0 | a -> b | 3.0 cm / 2 deg | 16 / 16 | no |" in ch.robustness_table(rb)
     row = ch._robust_row("exp2", 3, {"plan_names": ["a"], "script_error": "RRT-Connect found no path"})
     assert "| exp2 | 3 | a | not executed: RRT-Connect found no path | - | no |" in ch.robustness_table({"runs": [row]})

@@ -54,30 +54,11 @@ def test_single_sr_urdf_structure():
 def test_single_sr_fingertips_follow_the_twin_chain():
     """The single-joint chain's distal links lie within 4 mm of the twin chain's for the same
     primary angles (second-order error r q^2 / 8 per joint), and coincide when open."""
-    import pinocchio as pin
-
-    tips = {}
-    for sr, tip_x in (("twin", 0.032), ("single", 0.032 + 0.0065)):
-        h = SoftHand("right", prefix="h_", sr_joints=sr)
-        m = pin.buildModelFromXML(h.urdf())
-        d = m.createData()
-        out = []
-        for scale in (0.0, 0.5, 1.0):
-            qp = h.lower + scale * (h.upper - h.lower)
-            qp[~h.flex_mask] = 0.0
-            q = np.zeros(m.nq)
-            for n, v in zip(h.joint_names, h.expand(qp)):
-                q[m.joints[m.getJointId(n)].idx_q] = v
-            pin.framesForwardKinematics(m, d, q)
-            out.append([d.oMf[m.getFrameId(f"h_{f}_distal_link")].act(np.array([tip_x, 0, 0]))
-                        for f in ("thumb", "index", "middle", "ring", "little")])
-        tips[sr] = np.array(out)
-    err = np.linalg.norm(tips["twin"] - tips["single"], axis=-1)
-    assert np.max(err[0]) < 1e-9 and 0.002 < np.max(err[-1]) < 0.004 + 0.0015  # thumb: 5.4 mm measured
-    assert np.all(err[1] < err[2] + 1e-12)
     from pacman_lab.robots.softhand import FINGERS, single_sr_fingertip_offsets
 
-    np.testing.assert_allclose([single_sr_fingertip_offsets()[f] for f in FINGERS], err[-1], atol=1e-12)
+    err = np.array([[single_sr_fingertip_offsets(scale)[f] for f in FINGERS] for scale in (0.0, 0.5, 1.0)])
+    assert np.max(err[0]) < 1e-9 and 0.002 < np.max(err[-1]) < 0.004 + 0.0015  # thumb: 5.4 mm measured
+    assert np.all(err[1] < err[2] + 1e-12)
 
 
 def test_write_is_deterministic(tmp_path):

@@ -426,10 +426,12 @@ def _robustness(db_path: Path, params: Params, experiments: dict, progress: bool
     unknown = sorted(set(params.robustness_experiments) - set(EXPERIMENTS))
     if unknown:
         raise ValueError(f"Params.robustness_experiments names unknown experiments {unknown}; known: {sorted(EXPERIMENTS)}")
-    runs = [_robust_row(name, params.seed, experiments[name]) for name in params.robustness_experiments
-            if experiments.get(name, {}).get("execution")]
-    jobs = [(name, sd, db_path, params) for name in params.robustness_experiments for sd in params.robustness_seeds
-            if sd != params.seed]
+    # the main run counts as its seed's run when it tried to execute the experiment (a plan or
+    # script that failed there counts as a failed run, as for the other seeds); else it is rerun
+    tried = [n for n in params.robustness_experiments if n in params.execute_experiments and n in experiments]
+    runs = [_robust_row(name, params.seed, experiments[name]) for name in tried]
+    jobs = [(name, sd, db_path, params) for name in params.robustness_experiments
+            for sd in dict.fromkeys((params.seed, *params.robustness_seeds)) if not (sd == params.seed and name in tried)]
     for row in tqdm(map_in_processes(_robust_job, jobs, params.robustness_workers), total=len(jobs),
                     desc="[A.6] other seeds", disable=not progress or not jobs):
         runs.append(row)

@@ -48,7 +48,7 @@ from typing import Any
 
 import numpy as np
 
-from pacman_lab.robots.softhand import GRASP_FRAME_IN_PALM, SoftHand, SynergyDrive, softhand_urdf
+from pacman_lab.robots.softhand import GRASP_FRAME_IN_PALM, SR_JOINTS, SoftHand, SynergyDrive, softhand_urdf
 from pacman_lab.sim.contacts import ContactPoint, body_speed, contacts_between, pose_matrix
 from pacman_lab.softhand_grasping.indices import net_force
 
@@ -79,10 +79,11 @@ def hand_model(sr_joints: str = "twin") -> SoftHand:
 def hand_for_q(q_full) -> SoftHand:
     """The trial hand whose articulation has ``len(q_full)`` joints (33 twin, 19 single)."""
     n = len(q_full)
-    for sr in ("twin", "single"):
+    for sr in SR_JOINTS:
         if hand_model(sr).n_full == n:
             return hand_model(sr)
-    raise ValueError(f"hand_for_q: no SoftHand model has {n} joints (33 twin, 19 single)")
+    known = ", ".join(f"{hand_model(sr).n_full} {sr}" for sr in SR_JOINTS)
+    raise ValueError(f"hand_for_q: no SoftHand model has {n} joints ({known})")
 
 
 HAND_GROUPS = [1, 2, 0, 0]
