@@ -103,6 +103,22 @@ def test_short_horizon_time_stepping_converges():
     assert res["dynamics_eq8_max"] < 1e-6
     assert res["complementarity_natural_max"] < 0.05
     assert res["gap_min"] >= -1e-9  # no interpenetration at the optimum (9a)
+    # the replay of its hand velocities follows the optimised path all along; moved by 1 um at the
+    # start, it is measured as a perturbed run (no one-step defect: that is the nominal run's)
+    sim = rs.resimulate_ts(model, prob, sol.W, p, prob.meta["lam_ref"])
+    assert sim.t_track == pytest.approx(prob.N * prob.h) and sim.drift_pos < rs.TRACK_TOL
+    pert = rs.resimulate_ts(model, prob, sol.W, p, prob.meta["lam_ref"], x0_shift=rs.PERTURBATION)
+    assert pert.q_sim[0, 0] - sim.q_sim[0, 0] == pytest.approx(rs.PERTURBATION)
+    assert pert.drift_pos >= rs.PERTURBATION * (1 - 1e-9) and np.isnan(pert.one_step_pos)
+
+
+def test_tracking_horizon_is_the_last_time_within_tolerance():
+    t = np.linspace(0.0, 1.0, 11)
+    q = np.zeros((11, 3))
+    off = q.copy()
+    off[6:, 0] = 2 * rs.TRACK_TOL  # leaves the path between t = 0.5 and 0.6
+    assert rs._drift(t, q, off, 0.0).t_track == pytest.approx(0.5)
+    assert rs._drift(t, q, q, 0.0).t_track == pytest.approx(1.0)  # never leaves: T
 
 
 def test_coarse_to_fine_guess_interpolates_the_coarse_solution():

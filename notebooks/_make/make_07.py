@@ -137,6 +137,12 @@ for name, html in scenes.items():
 """),
     md("""
 ## Checks: re-simulation, residuals, emergent environment use
+
+Each optimised control sequence is replayed open loop by a forward integration of the same
+contact model, one implicit step at a time. The table gives how far the replay drifts, until when
+it stays within 1 cm of the optimised path, and how far the same replay started with the object
+moved by 1 um ends from the unshifted one. Where that shift grows to metres the open loop is
+unstable, and a drift says nothing against the solution; the residuals of eq. 6-9 do.
 """),
     code("""
 display(Markdown(tables["checks"]))

@@ -50,7 +50,15 @@ LAMBDA_ON_FRACTION = 0.1  # time stepping: active when lambda_N > 0.1 lambda_ref
 # and far from optimal (f 192, the N = 20 optimum 0.74); IPOPT spends ~330 iterations in its
 # restoration phase, leaves it at f 1.6e5 and then stays at mu 1e-4 (monotone) with a Hessian
 # regularisation of 1e2-1e4 (the complementarity penalty rho a b is a saddle), creeping down to
-# f 3e4 at the cap; mu_init 0.1 or 0.01 there ends at the cap too, at f 17 or 31.
+# f 3e4 at the cap; mu_init 0.1 or 0.01 there ends at the cap too, at f 17 or 31. Also capped at
+# N = 160 (f at the cap): a dynamically consistent fine guess (q by monotone cubic interpolation,
+# v by eq. 8a differences, impulses by non-negative least squares on eq. 8b, gamma = |slip|;
+# rows violated by more than 1 scaled: 9 instead of 30) f 610, and the whole homotopy from it
+# f 124; a cost 1e-3 (gamma / v_ref)^2 that fixes gamma where no contact does, f 1.0e4 (1e-2
+# already breaks the N = 20 solve); the adaptive barrier update, f 1.1e3 with or without that
+# cost. A Fischer-Burmeister smoothing of 9a-c (a + b - sqrt(a^2 + b^2 + 2 eps) = 0, eps 0.1 ->
+# 1e-3) fails at N = 20 already (Infeasible_Problem_Detected): away from contact the smoothed 9c
+# asks gamma ~ 10 g_N / mu m/s, beyond the bounds, and from the penalty solution it stops at the cap.
 FINE_STAGE_IPOPT = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6,
                     "ipopt.slack_bound_push": 1e-6, "ipopt.slack_bound_frac": 1e-6}
 
@@ -182,6 +190,38 @@ def solve_task(task: str, N: int, params: Params, require_success: bool = False)
     return model, prob, opt, sol
 
 
+def _tracked(t: "TaskResult") -> str:
+    """When the open-loop re-simulation left the optimised path (``resim.Resim.t_track``), as text."""
+    v = t.resim.get("t_track", float("nan")) if t.resim else float("nan")
+    return "-" if not np.isfinite(v) else f"{v:.2f}"
+
+
+AMPLIFIED = 1e3  # an open loop that turns the 1 um start shift into more than this many times it is unstable
+
+
+def _instability_text(tasks: list["TaskResult"]) -> str:
+    """How much each open loop amplifies ``resim.PERTURBATION``, from the measured perturbed runs."""
+    um = f"{rs.PERTURBATION * 1e6:g} um"
+    gain = {t.task: t.resim["shift_growth_pos"] / rs.PERTURBATION for t in tasks
+            if t.resim and np.isfinite(t.resim.get("shift_growth_pos", np.nan))}
+    bad = [k for k, g in gain.items() if g > AMPLIFIED]
+    good = [k for k in gain if k not in bad]
+    out = ""
+    if bad:
+        by = {t.task: t for t in tasks}
+        res = ", ".join(f"{k} {by[k].residuals.get('dynamics_eq6_max', by[k].residuals.get('dynamics_eq8_max', np.nan)):.1e}"
+                        for k in bad)
+        out += (f" The open loop of {', '.join(bad)} is unstable: started with the object moved by {um}, the same "
+                f"controls take it {min(gain[k] for k in bad) * rs.PERTURBATION:.2g}-"
+                f"{max(gain[k] for k in bad) * rs.PERTURBATION:.2g} m away from the unshifted replay (the start-shift "
+                "column), so the "
+                f"solution's own dynamics residual ({res}) can be enough to make the replay leave the path: a "
+                "drift there is the open loop's, not a wrong solution (the residuals measure the solution).")
+    if good:
+        out += f" {', '.join(good)}: the {um} shift grows less than {AMPLIFIED:g}-fold."
+    return out
+
+
 def _analyse(task: str, model, prob, sol, params: Params) -> tuple[dict, dict, dict, dict]:
     p = np.asarray(prob.homotopy[sol.stats[-1]["stage"]])
     spec = tk.TASKS[task]
@@ -194,7 +234,7 @@ def _analyse(task: str, model, prob, sol, params: Params) -> tuple[dict, dict, d
                   "fN": tr["fN"], "fT": tr["fT"], "slip": tr["slip"], "names": tr["names"], "ref": prob.ref,
                   "n_fingers": model.n_fingers}
         em.update(_penalty_claims(task, tr, model, prob))
-        sim = rs.resimulate_penalty(model, prob, sol.W, p) if params.resimulate and sol.success else None
+        resim = partial(rs.resimulate_penalty, model, prob, sol.W, p)
     else:
         lam_ref = prob.meta["lam_ref"]
         tr = rs.ts_trajectories(model, prob, sol.W, p)
@@ -206,10 +246,16 @@ def _analyse(task: str, model, prob, sol, params: Params) -> tuple[dict, dict, d
         series = {"t": tr["t"], "tm": tr["t"][1:], "q": Q[0:3].T, "fingers": tips, "fN": tr["lamN"] / prob.h,
                   "fT": tr["lamT"] / prob.h, "slip": tr["slip"], "names": tr["names"], "ref": prob.ref,
                   "n_fingers": model.n_tips, "hand_q": Q[3:].T}
-        sim = rs.resimulate_ts(model, prob, sol.W, p, lam_ref) if params.resimulate and sol.success else None
-    if sim is not None:
+        resim = partial(rs.resimulate_ts, model, prob, sol.W, p, lam_ref)
+    sim_d = {}
+    if params.resimulate and sol.success:
+        sim = resim()
         series["q_resim"] = sim.q_sim
-    return res, (sim.to_dict() if sim else {}), em, series
+        pert = resim(x0_shift=rs.PERTURBATION)  # the same open loop from 1 um off: its own stability
+        # how far apart the two replays get: the growth of the shift itself (not the nominal drift)
+        spread = np.linalg.norm(pert.q_sim[:, :2] - sim.q_sim[:, :2], axis=1)
+        sim_d = dict(sim.to_dict(), shift_growth_pos=float(spread.max()))
+    return res, sim_d, em, series
 
 
 def _penalty_claims(task, tr, model, prob) -> dict:
@@ -386,10 +432,13 @@ class Results:
                 resid = (f"eq8 {r['dynamics_eq8_max']:.1e}, min(a,b) 9a {r['complementarity_9a_natural_max']:.1e}, "
                          f"9b {r['complementarity_9b_natural_max']:.1e}, 9c {r['complementarity_9c_natural_max']:.1e}")
             chk.append([t.task, resid, f"{s.get('one_step_pos', float('nan')) * 1000:.3f}",
-                        f"{s.get('drift_pos', float('nan')) * 1000:.2f}",
+                        f"{s.get('drift_pos', float('nan')) * 1000:.2f}", _tracked(t),
+                        f"{s.get('shift_growth_pos', float('nan')) * 1000:.3g}",
                         f"{np.degrees(s.get('drift_angle', float('nan'))):.2f}", f"{s.get('step_residual', float('nan')):.1e}"])
         resim = markdown_table(["task", "residuals of the optimised solution", "one-step defect [mm] (off-branch start)",
                                 "open-loop re-sim drift pos [mm] (on-branch start)",
+                                f"open loop within {rs.TRACK_TOL * 100:g} cm until [s]",
+                                f"a {rs.PERTURBATION * 1e6:g} um start shift grows to [mm]",
                                 "re-sim drift angle [deg]", "forward-step residual"], chk)
         em = []
         for t in self.tasks:
@@ -447,6 +496,9 @@ class Results:
             # roots are not unique at large h; time stepping: the step's NCP re-solved from the optimum
             c[f"measured: {t.task}: one forward step from the optimised state lands on the optimised step (< 1 mm)"] = t.resim["one_step_pos"] < 1e-3
             c[f"measured: {t.task}: open-loop re-simulation stays within 1 cm of the optimised path"] = t.resim["drift_pos"] < 0.01
+            if "shift_growth_pos" in t.resim:
+                c[f"measured: {t.task}: open loop stable to a {rs.PERTURBATION * 1e6:g} um start shift "
+                  f"(grows < {AMPLIFIED:g}-fold)"] = t.resim["shift_growth_pos"] < AMPLIFIED * rs.PERTURBATION
         fin = t.series["q"][-1]
         if t.task.startswith("disk_env"):
             c[f"{t.task}: terminal x reached"] = abs(fin[0] - tk.GEOMETRY["disk_env"]["x_final"]) < 1e-6
@@ -501,14 +553,17 @@ class Results:
         rs_lines = []
         for t in self.tasks:
             if t.resim:
-                rs_lines.append(f"{t.task} {t.resim['drift_pos'] * 1000:.1f} mm (off-branch one-step defect "
+                rs_lines.append(f"{t.task} {t.resim['drift_pos'] * 1000:.1f} mm (within {rs.TRACK_TOL * 100:g} cm until "
+                                f"{_tracked(t)} of {t.spec.T:g} s; a {rs.PERTURBATION * 1e6:g} um start shift grows to "
+                                f"{t.resim.get('shift_growth_pos', float('nan')) * 1000:.3g} mm; off-branch one-step defect "
                                 f"{t.resim['one_step_pos'] * 1000:.1f} mm, worst step residual {t.resim['step_residual']:.1e})")
         if rs_lines:
             lines += ["", "- Forward re-simulation (controls replayed, each implicit step solved on its own, started at the "
                       "optimised step shifted to the re-simulated state): drift of the object's position " + "; ".join(rs_lines)
                       + ". At these h the implicit step of the stiff spring (penalty) or the step's complementarity "
                       "problem (time stepping) has several solutions; a start off the optimised branch lands on another "
-                      "one (the one-step defect), and once the open loop leaves the branch the drift grows."]
+                      "one (the one-step defect), and once the open loop leaves the branch the drift grows."
+                      + _instability_text(self.tasks)]
         lines += ["",
                   "- The figures' geometry (edges, sizes, masses, limits, weights) is not in the text; ours is in "
                   "`tasks.GEOMETRY`, fixed for all modes.",

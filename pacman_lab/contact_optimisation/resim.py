@@ -55,15 +55,28 @@ class Resim:
     drift_angle: float  # rad, max |theta_sim - theta_opt|
     drift_pos_final: float  # m
     one_step_pos: float = float("nan")  # m, max local defect of one forward step from the optimised state
+    # s: the open loop follows the optimised path within TRACK_TOL up to this time (T: all along);
+    # an unstable open loop amplifies even the optimiser's 1e-6 defects, so where it leaves says more
+    # than the size of the drift after it has left
+    t_track: float = float("nan")
 
     def to_dict(self) -> dict:
         return {"drift_pos": self.drift_pos, "drift_angle": self.drift_angle, "drift_pos_final": self.drift_pos_final,
-                "step_residual": self.step_residual, "one_step_pos": self.one_step_pos}
+                "step_residual": self.step_residual, "one_step_pos": self.one_step_pos, "t_track": self.t_track}
+
+
+TRACK_TOL = 0.01  # m, position drift that ends the open loop's tracking (``Resim.t_track``)
+# m: the open loop re-run with the object's initial x moved by this much measures how unstable it
+# is, i.e. how much of a drift is amplified rounding rather than a wrong solution (``x0_shift``)
+PERTURBATION = 1e-6
 
 
 def _drift(t, q_opt, q_sim, res):
     dp = np.linalg.norm(q_sim[:, :2] - q_opt[:, :2], axis=1)
-    return Resim(t, q_opt, q_sim, float(res), float(dp.max()), float(np.abs(q_sim[:, 2] - q_opt[:, 2]).max()), float(dp[-1]))
+    off = np.flatnonzero(dp > TRACK_TOL)
+    t_track = float(t[-1]) if off.size == 0 else float(t[max(off[0] - 1, 0)])
+    return Resim(t, q_opt, q_sim, float(res), float(dp.max()), float(np.abs(q_sim[:, 2] - q_opt[:, 2]).max()), float(dp[-1]),
+                 t_track=t_track)
 
 
 # ------------------------------------------------------------------------------------ penalty
@@ -108,7 +121,12 @@ def penalty_residuals(model, prob, W, p) -> dict:
     }
 
 
-def resimulate_penalty(model: PenaltyModel, prob: MultiStageProblem, W: np.ndarray, p: np.ndarray) -> Resim:
+def resimulate_penalty(model: PenaltyModel, prob: MultiStageProblem, W: np.ndarray, p: np.ndarray,
+                       x0_shift: float = 0.0) -> Resim:
+    """Forward integration of eq. 6-7 with the optimised controls replayed (open loop).
+
+    ``x0_shift`` (m): the object's initial x is moved by this much (the sensitivity of the open
+    loop: ``PERTURBATION``)."""
     nx, nu, F, nc = model.nx, model.nu, model.n_fingers, model.n_contacts
     h = prob.h
     x0s, x1s, us = ca.SX.sym("x0", nx), ca.SX.sym("x1", nx), ca.SX.sym("u", nu)
@@ -123,6 +141,7 @@ def resimulate_penalty(model: PenaltyModel, prob: MultiStageProblem, W: np.ndarr
     U = W[prob.layout.slice("u")]
     X = np.c_[prob.w_init[-nx:], W[prob.layout.slice("x")]]
     xk = X[:, 0].copy()
+    xk[0] += x0_shift
     sim = [xk.copy()]
     worst = 0.0
     def forward(x_now, x_prev, uk, hint=None):
@@ -145,8 +164,9 @@ def resimulate_penalty(model: PenaltyModel, prob: MultiStageProblem, W: np.ndarr
     x_prev = xk.copy()
     for k in range(prob.N):
         uk = U[:, k]
-        zl, _ = forward(X[:, k], X[:, k - 1] if k else X[:, 0], uk)
-        one_step = max(one_step, float(np.abs(zl[:2] - X[:2, k + 1]).max()))
+        if not x0_shift:
+            zl, _ = forward(X[:, k], X[:, k - 1] if k else X[:, 0], uk)
+            one_step = max(one_step, float(np.abs(zl[:2] - X[:2, k + 1]).max()))
         z, nr = forward(xk, x_prev, uk, hint=X[:, k + 1] + (xk - X[:, k]))
         worst = max(worst, nr)
         x_prev, xk = xk, z
@@ -154,7 +174,7 @@ def resimulate_penalty(model: PenaltyModel, prob: MultiStageProblem, W: np.ndarr
     sim = np.array(sim)
     t = np.arange(prob.N + 1) * h
     out = _drift(t, X[:3].T, sim[:, :3], worst)
-    out.one_step_pos = one_step
+    out.one_step_pos = np.nan if x0_shift else one_step
     return out
 
 
@@ -210,8 +230,9 @@ def ts_residuals(model, prob, W, p, lam_ref: float, L_ref=0.01, v_ref=0.1) -> di
 
 
 def resimulate_ts(model: TimeSteppingModel, prob: MultiStageProblem, W: np.ndarray, p: np.ndarray, lam_ref: float,
-                  L_ref=0.01, v_ref=0.1) -> Resim:
-    """Forward time stepping with the hand velocities replayed.
+                  L_ref=0.01, v_ref=0.1, x0_shift: float = 0.0) -> Resim:
+    """Forward time stepping with the hand velocities replayed (``x0_shift``: as in
+    :func:`resimulate_penalty`).
 
     Each step is its own small problem in z = [q_O, v_O, lambda_N, lambda_T, gamma]_k+1: eq. 8a-b
     (object rows) as equalities, a >= 0 and b >= 0 for every pair of 9a-c, and the complementarity
@@ -253,17 +274,19 @@ def resimulate_ts(model: TimeSteppingModel, prob: MultiStageProblem, W: np.ndarr
         return np.array(r["x"]).ravel(), float(r["f"]), qh, vh
 
     q, v = Q[:, 0].copy(), V[:, 0].copy()
+    q[0] += x0_shift
     sim, worst, one_step = [q[:3].copy()], 0.0, 0.0
     for k in range(prob.N):
-        zl, _, _, _ = step(Q[:, k], V[:, k], k, Q[:3, k + 1])  # from the optimised state: local defect
-        one_step = max(one_step, float(np.abs(zl[:2] - Q[:2, k + 1]).max()))
+        if not x0_shift:  # from the optimised state: local defect
+            zl, _, _, _ = step(Q[:, k], V[:, k], k, Q[:3, k + 1])
+            one_step = max(one_step, float(np.abs(zl[:2] - Q[:2, k + 1]).max()))
         # open loop: started at the optimised step shifted to the re-simulated state (branch selection)
         zs, gap_k, qh, vh = step(q, v, k, Q[:3, k + 1] + (q[:3] - Q[:3, k]))
         worst = max(worst, gap_k)
         q, v = np.r_[zs[0:3], qh], np.r_[zs[3:6], vh]
         sim.append(q[:3].copy())
     out = _drift(tr["t"], Q[:3].T, np.array(sim), worst)
-    out.one_step_pos = one_step
+    out.one_step_pos = np.nan if x0_shift else one_step
     return out
 
 
