@@ -445,7 +445,15 @@ class ExecParams:
     release_yield_step: float = 0.004  # m
     release_yield_every: int = 5  # control periods (dt) between two reads of the fingers' push: 20 ms
     release_yield_max: float = 0.04  # m
-    release_ease_max: float = 0.02  # m the palm may rise first, in steps of ``release_ease_step`` (see ``yielding_open``)
+    # m the palm may rise first, in steps of ``release_ease_step`` (see ``yielding_open``). Exp 2's
+    # outcome is chaotic in every release knob (paper, seed 0, the fixed script; final 3.7 cm /
+    # 11 deg as set): release_ease_max 0 / 0.005 / 0.01 / 0.03 m 2.4 / 4.2 / 3.8 / 3.7 cm;
+    # release_ease_step 0.5 / 2 mm 3.8 cm; release_yield_force 0 / 3 N 4.4 / 3.7 cm;
+    # open_abduction_last 3.6 cm / 9 deg; release_press 0 4.8 cm; release_yield_step 2 mm 4.4 cm
+    # (dropped at segment 14); release_yield_max 0, open_time 0.15 / 0.6 / 1.0 s, release_shake 0
+    # or release_yield_every 3: the can lost at the left pick (segment 12, 29-30 cm). Ease 0 is
+    # not kept: 2.4 cm is still off, and it flung exp1's can 84 cm (above).
+    release_ease_max: float = 0.02
     release_ease_step: float = 0.001  # m
     release_yield_extra: float = 0.3  # s the palm goes on yielding after the ramp (the fingers still open)
     retreat_speed: float = 0.8  # rad/s joint speed of a retreat (0.1 did not help: 18.9 cm, measured)
