@@ -62,7 +62,9 @@ LAMBDA_ON_FRACTION = 0.1  # time stepping: active when lambda_N > 0.1 lambda_ref
 # Uncapped, the fine stage converges (Solve_Succeeded, 5,480 iterations, 385 s, f 16.5) to a point
 # that is not complementary (9a residual 0.72) and has lost the gait (P2P3 only, no wall); further
 # stages at rho 1e3 and 1e4 (441 and 1,767 iterations) leave 0.68 and 0.61: a stationary point of
-# the penalised problem, not a solution of 9a-c, so a higher cap would not help.
+# the penalised problem, not a solution of 9a-c, so a higher cap would not help. The Scholtes
+# bound (a b <= eps) tightened from it: eps 1 and 0.3 solve (1,408 + 1,784 iterations, f 15.2),
+# eps 0.1 ends Infeasible_Problem_Detected (complementarity residual 0.32 there).
 FINE_STAGE_IPOPT = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6,
                     "ipopt.slack_bound_push": 1e-6, "ipopt.slack_bound_frac": 1e-6}
 
