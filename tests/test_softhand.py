@@ -61,6 +61,28 @@ def test_single_sr_fingertips_follow_the_twin_chain():
     assert np.all(err[1] < err[2] + 1e-12)
 
 
+def test_single_sr_fingertip_offsets_match_sapien_kinematics():
+    """``single_sr_fingertip_offsets`` (Pinocchio) against the same fingertips read from SAPIEN's
+    articulation: an independent forward kinematics of both hand models."""
+    from pacman_lab.robots.softhand import _SR_HALF_GAP, _TIP_LEN, FINGERS, single_sr_fingertip_offsets
+    from pacman_lab.sim.scene import load_urdf, make_scene
+
+    scene = make_scene(ground_z=None)
+    tips = {}
+    for sr, tip_x in (("twin", _TIP_LEN), ("single", _TIP_LEN + _SR_HALF_GAP / 2)):
+        h = SoftHand("right", prefix="h_", sr_joints=sr)
+        art = load_urdf(scene, h.urdf(), name=f"hand_{sr}")
+        qp = h.upper.copy()  # every flex joint at the end of its range, abductions at 0
+        qp[~h.flex_mask] = 0.0
+        by_name = dict(zip(h.joint_names, h.expand(qp)))
+        art.set_qpos(np.array([by_name[j.get_name()] for j in art.get_active_joints()], np.float32))
+        links = {l.get_name(): l.entity_pose.to_transformation_matrix() for l in art.get_links()}
+        tips[sr] = {f: (links[f"h_{f}_distal_link"] @ np.r_[tip_x, 0.0, 0.0, 1.0])[:3] for f in FINGERS}
+    sapien_err = [np.linalg.norm(tips["twin"][f] - tips["single"][f]) for f in FINGERS]
+    offsets = single_sr_fingertip_offsets(1.0)
+    np.testing.assert_allclose([offsets[f] for f in FINGERS], sapien_err, atol=2e-6)  # float32 poses
+
+
 def test_write_is_deterministic(tmp_path):
     p = write_softhand_urdf("right")
     assert p.name == "softhand_right.urdf" and p.read_text() == softhand_urdf("right")

@@ -23,6 +23,7 @@ from .transcription import ACCEPTABLE_TOL, OK_STATUSES, TrajectoryOptimiser, int
 ALL_TASKS = ("disk_env", "disk_env_lift", "capsule_gripper", "disk_three", "disk_three_ts")
 F_ON = 0.1  # N, a penalty contact counts as active above this normal force
 LAMBDA_ON_FRACTION = 0.1  # time stepping: active when lambda_N > 0.1 lambda_ref
+AMPLIFIED = 1e3  # an open loop that grows the start shift (``resim.PERTURBATION``) more than this many times is unstable
 
 
 # Where the fine stage's time goes (disk_env, N = 180, from the N = 40 solution; IPOPT timing
@@ -200,9 +201,6 @@ def _tracked(t: "TaskResult") -> str:
     """When the open-loop re-simulation left the optimised path (``resim.Resim.t_track``), as text."""
     v = t.resim.get("t_track", float("nan")) if t.resim else float("nan")
     return "-" if not np.isfinite(v) else f"{v:.2f}"
-
-
-AMPLIFIED = 1e3  # an open loop that turns the 1 um start shift into more than this many times it is unstable
 
 
 def _instability_text(tasks: list["TaskResult"]) -> str:
@@ -501,7 +499,8 @@ class Results:
             # penalty: Newton started off the optimised branch (extrapolation) -- the implicit step's
             # roots are not unique at large h; time stepping: the step's NCP re-solved from the optimum
             c[f"measured: {t.task}: one forward step from the optimised state lands on the optimised step (< 1 mm)"] = t.resim["one_step_pos"] < 1e-3
-            c[f"measured: {t.task}: open-loop re-simulation stays within 1 cm of the optimised path"] = t.resim["drift_pos"] < 0.01
+            c[f"measured: {t.task}: open-loop re-simulation stays within {rs.TRACK_TOL * 100:g} cm of the optimised path"] = (
+                t.resim["drift_pos"] < rs.TRACK_TOL)
             if "shift_growth_pos" in t.resim:
                 c[f"measured: {t.task}: open loop stable to a {rs.PERTURBATION * 1e6:g} um start shift "
                   f"(grows < {AMPLIFIED:g}-fold)"] = t.resim["shift_growth_pos"] < AMPLIFIED * rs.PERTURBATION
