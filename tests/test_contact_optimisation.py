@@ -314,3 +314,20 @@ def test_condense_midpoints_unknown_task_message():
     p = replace(chapter.Params.fast(), condense_midpoints=("disk_thre",))
     with pytest.raises(ValueError, match=r"Params.condense_midpoints names unknown tasks \['disk_thre'\]"):
         chapter.solve_task("disk_env", 4, p)
+
+
+def test_instability_text_names_unstable_and_diverged_open_loops():
+    """A replay that overflowed counts as unstable (infinite growth), not as a missing number."""
+    from types import SimpleNamespace
+
+    from pacman_lab.contact_optimisation import chapter
+    from pacman_lab.contact_optimisation import resim as rs
+
+    def t(name, growth):
+        return SimpleNamespace(task=name, resim={"shift_growth_pos": growth}, residuals={"dynamics_eq6_max": 1e-9})
+
+    txt = chapter._instability_text([t("a", 57.0), t("b", np.inf), t("c", 10 * rs.PERTURBATION), t("d", np.nan)])
+    assert "The open loop of a, b is unstable" in txt and "take it 57 m away" in txt
+    assert "and make the replay of b diverge (the start-shift column)" in txt and txt.rstrip().endswith("c: the 1 um shift grows less than 1000-fold.")
+    assert ", d" not in txt and "d:" not in txt  # no replay, no claim
+    assert chapter._growth(np.inf) == "diverged" and chapter._growth(0.0123) == "12.3"

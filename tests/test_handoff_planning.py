@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import os
 import sqlite3
+from dataclasses import replace
 
 import networkx as nx
 import numpy as np
@@ -151,6 +152,22 @@ def test_fig7_table_avoided(fig4):
     assert not p.uses_intermediate(TABLE)
     assert p.cost == 8.0 and p.n_transitions == 3  # pick, handoff, place
     assert _best_via_table(fig4, *FIG7) > p.cost  # using the table needs more transitions
+
+
+def test_replace_plan_is_the_cheapest_cycle_through_another_state(fig4):
+    """move_object: start == target (a re-place onto the target pose) gives the cheapest cycle."""
+    G = graph.build_graph(fig4)
+    s = FIG8[1]
+    assert planner.plan(G, s, s).states == [s]  # without it: nothing to do
+    p = planner.plan(G, s, s, move_object=True)
+    assert p.states[0] == p.states[-1] == s and len(p.states) >= 3
+    # after the first arc, the rest is an optimal plan back (independent search, step by step)
+    assert rs.check_plan_stepwise(fig4, p.states[1:], p.cost - G.edges[s, p.states[1]]["weight"]) == []
+    # independent: one arc out, the uniform-cost search back
+    best = min(G.edges[s, n]["weight"] + rs.uniform_cost(fig4, n).get(s, np.inf) for n in G.successors(s))
+    assert p.cost == best and p.n_transitions == 2  # pick and put down again
+    other = FIG8[0]  # a different target: the ordinary plan
+    assert planner.plan(G, other, s, move_object=True).states == planner.plan(G, other, s).states
 
 
 def test_fig8_table_used_as_shortest(fig4):
@@ -413,6 +430,52 @@ def test_sapien_object_moves_only_by_contact_and_monitor_sees_a_drop(vito):
     assert r.monitor_events[0]["deviation_m"] > xp.slip_tol and not r.success
 
 
+def test_sapien_recovery_runs_on_in_the_same_scene_until_the_object_is_on_target(vito):
+    """execute(recover=...): a script ending with the object off its target calls ``recover`` with
+    the observed pose, runs the returned script on, and stops after ``ExecParams.recoveries``."""
+    from pacman_lab.handoff_planning import execution
+
+    T_obj = np.eye(4)
+    T_obj[:3, 3] = (-0.85, 0.33, vito.table_z + builders.CYLINDER_HEIGHT / 2)
+    T_goal = T_obj.copy()
+    T_goal[1, 3] -= 0.05  # 5 cm away: beyond goal_tol
+    q0 = vito.home()
+    far = [execution.Segment("close", RIGHT, eta=1.0, T_obj_expected=T_obj, leg=0)]  # touches nothing
+    seen = []
+
+    def recover(T_obs):
+        seen.append(T_obs)
+        return execution.Script(list(far), q0, T_obs, T_goal, 0.0, ["nothing"])
+
+    xp = execution.ExecParams(close_time=0.2, settle_time=0.05, recoveries=2)
+    r = execution.execute(execution.Script(list(far), q0, T_obj, T_goal, 0.0, ["first"]), vito, xp,
+                          record=False, recover=recover)
+    assert len(seen) == 2 and len(r.recoveries) == 2 and r.segments_total == 3 and r.segments_done == 3
+    assert np.linalg.norm(seen[0][:3, 3] - T_obj[:3, 3]) < 1e-3  # the observed pose, not the plan's
+    assert abs(r.recoveries[0]["position_error_m"] - 0.05) < 1e-3 and not r.success
+    assert [lg["step"] for lg in r.legs] == ["first", "re-place 1: nothing", "re-place 2: nothing"]
+    # on target: never called
+    r = execution.execute(execution.Script(list(far), q0, T_obj, T_obj, 0.0, ["first"]), vito, xp,
+                          record=False, recover=recover)
+    assert len(seen) == 2 and not r.recoveries and r.success
+    # after a drop (the monitor stops the script), the closed hand opens first (homing_segments)
+    def knock(k, scene, obj):
+        if k == 0:
+            obj.find_component_by_type(__import__("sapien").physx.PhysxRigidDynamicComponent).set_linear_velocity([0, 2.0, 0])
+
+    xp1 = replace(xp, recoveries=1)
+    r = execution.execute(execution.Script(list(far) * 2, q0, T_obj, T_obj, 0.0, ["first"]), vito, xp1,
+                          record=False, recover=recover, perturb=knock)
+    assert r.monitor_events[0]["segment"] == 1 and r.recoveries[0]["after_drop"] and len(seen) == 3
+    assert [x["kind"] for x in r.segment_log] == ["close", "close", "open", "close"] and not r.success
+    # a recovery that does not start where the robot is
+    q_bad = q0.copy()
+    q_bad[vito.arm_index[RIGHT][0]] += 0.5
+    with pytest.raises(RuntimeError, match="a recovery script must start where the robot is"):
+        execution.execute(execution.Script(list(far), q0, T_obj, T_goal, 0.0, ["first"]), vito, xp, record=False,
+                          recover=lambda T: execution.Script(list(far), q_bad, T, T_goal, 0.0, ["x"]))
+
+
 def test_experiment_database_and_experiment2_plan(vito):
     """Sec. VI-B, Experiment 2: a lying cylinder goes right -> left through the table."""
     from pacman_lab.handoff_planning import experiment_db as ed
@@ -590,10 +653,35 @@ def test_robustness_summary_counts_runs_and_names_unknown_experiments():
     ex = {"position_error_m": 0.03, "angle_error_deg": 2.0, "segments_done": 16, "segments_total": 16, "success": False}
     rb = ch._robustness(None, p, {"exp1": {"plan_names": ["a", "b"], "execution": ex}, "exp2": {"error": "no plan"}},
                         progress=False)
-    assert rb["summary"]["exp1"] == {"runs": 1, "within_tolerance": 0, "median_error_m": 0.03}
+    assert rb["summary"]["exp1"] == {"runs": 1, "within_tolerance": 0, "open_loop_within": 0, "median_error_m": 0.03}
     sm2 = rb["summary"]["exp2"]
     assert sm2["runs"] == 1 and sm2["within_tolerance"] == 0 and np.isnan(sm2["median_error_m"])
     assert rb["runs"][1]["error"] == "no plan"
-    assert "| exp1 | 0 | a -> b | 3.0 cm / 2 deg | 16 / 16 | no |" in ch.robustness_table(rb)
+    assert "| exp1 | 0 | a -> b | 3.0 cm / 2 deg | 16 / 16 | - | no |" in ch.robustness_table(rb)
     row = ch._robust_row("exp2", 3, {"plan_names": ["a"], "script_error": "RRT-Connect found no path"})
-    assert "| exp2 | 3 | a | not executed: RRT-Connect found no path | - | no |" in ch.robustness_table({"runs": [row]})
+    assert "| exp2 | 3 | a | not executed: RRT-Connect found no path | - | - | no |" in ch.robustness_table({"runs": [row]})
+    # re-placed onto the target by the monitor: a success, but not of the plan alone
+    rec = [{"position_error_m": 0.034, "angle_error_deg": 0.0, "after_drop": False, "script": {"legs": ["x"]}},
+           {"position_error_m": 0.21, "angle_error_deg": 9.0, "after_drop": True, "script": None}]
+    ok = dict(ex, position_error_m=0.014, success=True, segments_total=34, recoveries=rec)
+    rb = ch._robustness(None, dataclasses.replace(p, robustness_experiments=("exp1",)),
+                        {"exp1": {"plan_names": ["a", "b"], "execution": ok}}, progress=False)
+    assert rb["summary"]["exp1"]["within_tolerance"] == 1 and rb["summary"]["exp1"]["open_loop_within"] == 0
+    assert "| 1.4 cm / 2 deg | 16 / 34 | 2 (from 3.4, 21.0 (dropped) cm); 1 not planned | yes |" in ch.robustness_table(rb)
+    assert ch._open_loop(ok) == {"error_m": 0.034, "angle_deg": 0.0, "dropped": False, "success": False}
+
+
+def test_wider_ik_adds_seeds_after_the_robots_own_and_restores_them(vito):
+    """``VitoPlanner.wider_ik`` (``conversion.plan_and_convert``'s second try): the first seeds stay."""
+    Q0 = vito._seed_table[LEFT][0].copy()
+    with vito.wider_ik(50):
+        Q1 = vito._seed_table[LEFT][0]
+        assert len(Q1) == len(Q0) + 50 and np.array_equal(Q1[: len(Q0)], Q0)
+    assert np.array_equal(vito._seed_table[LEFT][0], Q0) and vito.extra_seed_samples == 0
+
+
+def test_exec_params_release_learning_names_its_choices():
+    from pacman_lab.handoff_planning import execution
+
+    with pytest.raises(ValueError, match=r"ExecParams.release_learning must be 'off', 'lying' or 'all', not 'yes'"):
+        execution.ExecParams(release_learning="yes")

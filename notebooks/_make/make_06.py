@@ -24,7 +24,8 @@ aerial handoff or by using the table as a *non-movable end-effector*.
   local inverse kinematics (Pinocchio) and re-planning without the arcs whose IK fails;
 * **Sec. IV-E, VI-B**: Experiments 1 and 2, joint trajectories from OMPL RRT-Connect and
   execution in SAPIEN, the object moved by contact and friction only; the outcome is measured;
-* beyond the paper (its Sec. VII): quality-aware arc costs and an execution monitor.
+* beyond the paper (its Sec. VII): quality-aware arc costs and an execution monitor that
+  re-plans from the observed object and executes the re-plan (a re-place onto the target).
 
 Run time: fast mode about 2-3 minutes on 2 cores (25 random databases, two grasp azimuths per
 grasp type, both experiments executed); paper mode about 2 minutes (200 random databases, four
@@ -123,6 +124,15 @@ branch, found already during the conversion (Sec. IV-D's local IK search, contin
 motion). The SoftHand closes by its synergy; a handoff closes the second hand before the first
 opens; the object is a free rigid body. The table gives the object's deviation from the
 planned pose at the end of each leg (one grasp transition each), then where it went over time.
+
+Beyond the paper, the execution monitor closes the loop on the outcome, up to
+`params.recoveries` times: when a run ends with the cylinder beyond 2 cm / 10 deg of the target,
+or when the monitor stops it at a drop (the robot then opens its hands and goes home), it
+re-plans from the observed pose and the re-place runs on in the same scene. The semantic state
+does not see where in its workspace the object lies, so a re-place onto the target from a few
+cm away is Dijkstra's cheapest cycle through a hand (`planner.plan(..., move_object=True)`);
+its legs are listed as "re-place k" below. The comparison table gives the error of the plan
+alone (the paper's open-loop execution) and after the re-places.
 """),
     code("""
 display(Markdown(results.tables()["legs"]))

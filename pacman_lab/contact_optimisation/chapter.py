@@ -36,8 +36,9 @@ AMPLIFIED = 1e3  # an open loop that grows the start shift (``resim.PERTURBATION
 # disk_env_lift, and capsule_gripper capped at 1,500 either way. Also not kept (disk_env fine stage
 # unless said): MUMPS without its own scaling (mumps_scaling 0, mumps_permuting_scaling 0) keeps
 # the 597 iterations at 2/3 of the cost each (disk_env_lift: 712 at 88 instead of 805 at 138 ms),
-# but in the whole paper run disk_three then stops at the cap (153 s) and capsule_gripper takes
-# 184 s instead of 119 (disk_env 68 s, disk_env_lift 77, disk_three_ts 98); mu_oracle loqo and a
+# but for every task in the whole paper run disk_three then stops at the cap (153 s) and
+# capsule_gripper takes 184 s instead of 119 (disk_env 68 s, disk_env_lift 77, disk_three_ts 98):
+# kept for three tasks' fine stage only (``Params.unscaled_fine``); mu_oracle loqo and a
 # limited-memory Hessian stop at the cap; nlp_scaling_method none 608 it; a final funnel penalty
 # of 1e3 or 1e4 instead of 1e5: 887 it (slack left, 7.7 mm/s) or 553 it; a 1e-2 sigma^2 cost
 # (curvature for the friction of open contacts) 1,316 it; perturb_dec_fact 0.9 (fewer inertia
@@ -68,6 +69,8 @@ AMPLIFIED = 1e3  # an open loop that grows the start shift (``resim.PERTURBATION
 # eps 0.1 ends Infeasible_Problem_Detected (complementarity residual 0.32 there).
 FINE_STAGE_IPOPT = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6,
                     "ipopt.slack_bound_push": 1e-6, "ipopt.slack_bound_frac": 1e-6}
+# MUMPS without its own scaling of the KKT matrix; for the tasks of ``Params.unscaled_fine``
+UNSCALED_KKT = {"ipopt.mumps_scaling": 0, "ipopt.mumps_permuting_scaling": 0}
 
 
 @dataclass(frozen=True)
@@ -107,6 +110,14 @@ class Params:
     # IPOPT's inertia correction (a second factorisation), which is why an iteration costs
     # ~150 ms at N = 180, not the ~80 ms of one factorisation.
     condense_midpoints: tuple[str, ...] = ("disk_three",)
+    # tasks whose coarse-to-fine stage (only that stage: the coarse homotopy keeps the default, on
+    # which the paths below were measured) runs MUMPS unscaled (``UNSCALED_KKT``). Measured on the
+    # fine stage from the same N = 40 / 20 solution (iterations, s; scaled -> unscaled): disk_env
+    # 595, 57 -> 597, 32 (f 2.70 -> 2.69); disk_env_lift 805, 67 -> 712, 39; disk_three_ts
+    # 1,484, 90 -> 1,188, 58. Not for disk_three (1,324 it -> the 1,500 cap, f 0.17 -> 319) nor
+    # capsule_gripper (the cap either way, 111 -> 126 s). Unscaled in every stage as well, the
+    # coarse solutions change and the fine stages with them (see the record above FINE_STAGE_IPOPT).
+    unscaled_fine: tuple[str, ...] = ("disk_env", "disk_env_lift", "disk_three_ts")
 
     @classmethod
     def paper(cls) -> "Params":
@@ -170,9 +181,10 @@ def solve_task(task: str, N: int, params: Params, require_success: bool = False)
     the coarse N, its solution interpolated to N (``interpolate_guess``) and only the last homotopy
     stage solved at N; the coarse stages are kept in ``solution.stats`` (marked ``"N"``).
     """
-    unknown = sorted(set(params.condense_midpoints) - set(ALL_TASKS))
-    if unknown:
-        raise ValueError(f"Params.condense_midpoints names unknown tasks {unknown}; tasks: {list(ALL_TASKS)}")
+    for field in ("condense_midpoints", "unscaled_fine"):
+        unknown = sorted(set(getattr(params, field)) - set(ALL_TASKS))
+        if unknown:
+            raise ValueError(f"Params.{field} names unknown tasks {unknown}; tasks: {list(ALL_TASKS)}")
     Nc = dict(params.coarse_N).get(task, 0)
     kw = dict(graph=params.graph, linear_solver=params.linear_solver, max_iter=params.max_iter, tol=params.tol)
     at_N = dict(kw, condense=task in params.condense_midpoints)  # the solve at the task's N
@@ -184,7 +196,8 @@ def solve_task(task: str, N: int, params: Params, require_success: bool = False)
         if csol.success:
             # the interpolated guess is close to the optimum: start IPOPT with a small barrier
             # parameter and a tight bound push so that it is not pushed away from it
-            opt = TrajectoryOptimiser(prob, **at_N, extra_opts={**FINE_STAGE_IPOPT, **cap})
+            fine = {**FINE_STAGE_IPOPT, **(UNSCALED_KKT if task in params.unscaled_fine else {}), **cap}
+            opt = TrajectoryOptimiser(prob, **at_N, extra_opts=fine)
             sol = opt.solve(require_success=require_success, homotopy=prob.homotopy[-1:],
                             guess=interpolate_guess(cprob, csol.W, prob))
             sol.stats = [dict(s, N=Nc) for s in csol.stats] + [dict(s, N=N, stage=len(prob.homotopy) - 1) for s in sol.stats]
@@ -203,11 +216,16 @@ def _tracked(t: "TaskResult") -> str:
     return "-" if not np.isfinite(v) else f"{v:.2f}"
 
 
+def _growth(v: float) -> str:
+    """The start shift's growth in mm, as text ("diverged" for a replay that overflowed)."""
+    return "diverged" if v == np.inf else f"{v * 1000:.3g}"
+
+
 def _instability_text(tasks: list["TaskResult"]) -> str:
     """How much each open loop amplifies ``resim.PERTURBATION``, from the measured perturbed runs."""
     um = f"{rs.PERTURBATION * 1e6:g} um"
     gain = {t.task: t.resim["shift_growth_pos"] / rs.PERTURBATION for t in tasks
-            if t.resim and np.isfinite(t.resim.get("shift_growth_pos", np.nan))}
+            if t.resim and not np.isnan(t.resim.get("shift_growth_pos", np.nan))}
     bad = [k for k, g in gain.items() if g > AMPLIFIED]
     good = [k for k in gain if k not in bad]
     out = ""
@@ -215,10 +233,13 @@ def _instability_text(tasks: list["TaskResult"]) -> str:
         by = {t.task: t for t in tasks}
         res = ", ".join(f"{k} {by[k].residuals.get('dynamics_eq6_max', by[k].residuals.get('dynamics_eq8_max', np.nan)):.1e}"
                         for k in bad)
+        far = [gain[k] * rs.PERTURBATION for k in bad if np.isfinite(gain[k])]
+        gone = [k for k in bad if not np.isfinite(gain[k])]
+        span = f"{min(far):.2g}" + (f"-{max(far):.2g}" if far and f"{min(far):.2g}" != f"{max(far):.2g}" else "") if far else ""
+        how = " and ".join(([f"take it {span} m away from the unshifted replay"] if far else [])
+                           + ([f"make the replay of {', '.join(gone)} diverge"] if gone else []))
         out += (f" The open loop of {', '.join(bad)} is unstable: started with the object moved by {um}, the same "
-                f"controls take it {min(gain[k] for k in bad) * rs.PERTURBATION:.2g}-"
-                f"{max(gain[k] for k in bad) * rs.PERTURBATION:.2g} m away from the unshifted replay (the start-shift "
-                "column), so the "
+                f"controls {how} (the start-shift column), so the "
                 f"solution's own dynamics residual ({res}) can be enough to make the replay leave the path: a "
                 "drift there is the open loop's, not a wrong solution (the residuals measure the solution).")
     if good:
@@ -258,7 +279,8 @@ def _analyse(task: str, model, prob, sol, params: Params) -> tuple[dict, dict, d
         pert = resim(x0_shift=rs.PERTURBATION)  # the same open loop from 1 um off: its own stability
         # how far apart the two replays get: the growth of the shift itself (not the nominal drift)
         spread = np.linalg.norm(pert.q_sim[:, :2] - sim.q_sim[:, :2], axis=1)
-        sim_d = dict(sim.to_dict(), shift_growth_pos=float(spread.max()))
+        # a replay that overflows has diverged: an infinite growth, not a missing number
+        sim_d = dict(sim.to_dict(), shift_growth_pos=float(np.max(np.where(np.isfinite(spread), spread, np.inf))))
     return res, sim_d, em, series
 
 
@@ -437,7 +459,7 @@ class Results:
                          f"9b {r['complementarity_9b_natural_max']:.1e}, 9c {r['complementarity_9c_natural_max']:.1e}")
             chk.append([t.task, resid, f"{s.get('one_step_pos', float('nan')) * 1000:.3f}",
                         f"{s.get('drift_pos', float('nan')) * 1000:.2f}", _tracked(t),
-                        f"{s.get('shift_growth_pos', float('nan')) * 1000:.3g}",
+                        _growth(s.get('shift_growth_pos', float('nan'))),
                         f"{np.degrees(s.get('drift_angle', float('nan'))):.2f}", f"{s.get('step_residual', float('nan')):.1e}"])
         resim = markdown_table(["task", "residuals of the optimised solution", "one-step defect [mm] (off-branch start)",
                                 "open-loop re-sim drift pos [mm] (on-branch start)",
@@ -559,8 +581,10 @@ class Results:
         for t in self.tasks:
             if t.resim:
                 rs_lines.append(f"{t.task} {t.resim['drift_pos'] * 1000:.1f} mm (within {rs.TRACK_TOL * 100:g} cm until "
-                                f"{_tracked(t)} of {t.spec.T:g} s; a {rs.PERTURBATION * 1e6:g} um start shift grows to "
-                                f"{t.resim.get('shift_growth_pos', float('nan')) * 1000:.3g} mm; off-branch one-step defect "
+                                f"{_tracked(t)} of {t.spec.T:g} s; a {rs.PERTURBATION * 1e6:g} um start shift "
+                                + ("makes it diverge" if t.resim.get("shift_growth_pos") == np.inf else
+                                   f"grows to {_growth(t.resim.get('shift_growth_pos', float('nan')))} mm")
+                                + f"; off-branch one-step defect "
                                 f"{t.resim['one_step_pos'] * 1000:.1f} mm, worst step residual {t.resim['step_residual']:.1e})")
         if rs_lines:
             lines += ["", "- Forward re-simulation (controls replayed, each implicit step solved on its own, started at the "
@@ -572,7 +596,11 @@ class Results:
         lines += ["",
                   "- The figures' geometry (edges, sizes, masses, limits, weights) is not in the text; ours is in "
                   "`tasks.GEOMETRY`, fixed for all modes.",
-                  "- Linear solver: MUMPS (the paper used MA57 from HSL, unavailable here).",
+                  "- Linear solver: MUMPS (the paper used MA57 from HSL, unavailable here)"
+                  + (f"; the paper-N stage of {', '.join(t for t in self.params.unscaled_fine if t in self.params.tasks)} "
+                     "runs it without its own scaling of the KKT matrix (`Params.unscaled_fine`: the same iterations "
+                     "at 2/3 of the cost each, measured)" if self.params.coarse_N and self.params.unscaled_fine else "")
+                  + ".",
                   "- Penalty model: the tangential force is written f_T = mu sigma f_N with |sigma| <= 1 (eq. 3 exact) and "
                   "the funnel (eq. 4-5) carries an elastic slack with an exact L1 penalty; the homotopy opens the funnel "
                   "first and closes it to c3 = 1 mm/s; the normal-force controls are ln f_N, so that eq. 7 is affine in the "

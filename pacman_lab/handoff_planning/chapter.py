@@ -11,8 +11,9 @@
 3. Experiments 1 and 2 (Sec. VI-B): Cartesian-to-semantic conversion of the start and goal
    poses, Dijkstra with IK-driven re-planning, exchange poses, OMPL RRT-Connect trajectories,
    and SAPIEN execution with the object carried by contact only; the outcome is measured;
-4. beyond the paper: quality-aware arc costs and the execution monitor (a drop or slip is
-   detected and the plan is recomputed from the observed object pose).
+4. beyond the paper: quality-aware arc costs and the execution monitor: a drop, or a run that
+   ends with the object off its target, is seen; the plan is recomputed from the observed
+   object pose and executed on in the same scene (``Params.recoveries`` re-places).
 """
 from __future__ import annotations
 
@@ -47,6 +48,28 @@ TOL_POSITION = 0.02  # m, issue 5's success tolerance on the final object positi
 TOL_ANGLE_DEG = 10.0  # deg, the same for the axis direction
 
 
+def _open_loop(ex: dict) -> dict:
+    """The run as the plan alone left it (the paper's open-loop execution), before any re-place:
+    ``{"error_m", "angle_deg", "dropped", "success"}``."""
+    recs = ex.get("recoveries") or []
+    if not recs:
+        return {"error_m": ex["position_error_m"], "angle_deg": ex["angle_error_deg"], "dropped": bool(ex.get("monitor_events")),
+                "success": bool(ex["success"])}
+    r = recs[0]
+    return {"error_m": r["position_error_m"], "angle_deg": r["angle_error_deg"], "dropped": bool(r.get("after_drop")),
+            "success": False}
+
+
+def _replaces(ex: dict) -> str:
+    """The monitor's re-places of a run, as text ("-" for none)."""
+    recs = ex.get("recoveries") or []
+    if not recs:
+        return "-"
+    start = ", ".join(f"{100 * r['position_error_m']:.1f}{' (dropped)' if r.get('after_drop') else ''}" for r in recs)
+    failed = [r for r in recs if not isinstance(r.get("script"), dict)]
+    return f"{len(recs)} (from {start} cm){'; ' + str(len(failed)) + ' not planned' if failed else ''}"
+
+
 def _close_before_open(segments: list[dict]) -> bool:
     """Every hand-to-hand leg closes the receiving hand before the giving hand opens (Sec. IV-D)."""
     by_leg: dict = {}
@@ -77,7 +100,11 @@ class Params:
     exec_dt: float = 1.0 / 250.0  # s
     joint_speed: float = 0.8  # rad/s along planned paths
     quality_weight: float = 2.0  # extra cost (1 - Q) on entering a grasp (beyond the paper)
-    monitor_replan: bool = True  # re-plan from the observed pose after a detected drop
+    monitor_replan: bool = True  # with recoveries 0: still plan (only) from the observed pose after a drop
+    # beyond the paper: when a run ends with the object off its target (TOL_POSITION,
+    # TOL_ANGLE_DEG), re-plan from the observed pose (the cheapest cycle through a hand,
+    # ``planner.plan(move_object=True)``) and execute that re-place, up to this many times; 0: off
+    recoveries: int = 2
     record_animation: bool = True
     # Vito's SoftHands: "twin" SR joints (33) or "single" (19, A.1's model), and the finger
     # armature of the execution (ExecParams). The grasp depths and the releases were tuned on the
@@ -157,10 +184,17 @@ class Results:
             rows.append(Comparison(f"{name}: behaviour", "; ".join(A6[paper_key].value), ours, ref=A6[paper_key].ref))
             ex = e.get("execution")
             if ex:
-                rows.append(Comparison(f"{name}: final object error", "task achieved (videos)",
-                                       f"{100 * ex['position_error_m']:.1f} cm, {ex['angle_error_deg']:.0f} deg "
-                                       f"({'success' if ex['success'] else 'failed'})",
+                ol = _open_loop(ex)
+                rows.append(Comparison(f"{name}: final object error, the plan alone (open loop, as in the paper)",
+                                       "task achieved (videos)",
+                                       f"{100 * ol['error_m']:.1f} cm, {ol['angle_deg']:.0f} deg"
+                                       f"{', dropped' if ol['dropped'] else ''} ({'success' if ol['success'] else 'failed'})",
                                        note="tolerance 2 cm / 10 deg", ref=A6[paper_key].ref))
+                if ex.get("recoveries"):
+                    rows.append(Comparison(f"{name}: final object error after the monitor's re-places (beyond the paper)",
+                                           "-", f"{100 * ex['position_error_m']:.1f} cm, {ex['angle_error_deg']:.0f} deg "
+                                           f"({'success' if ex['success'] else 'failed'})",
+                                           note=f"re-places: {_replaces(ex)}", ref=A6[paper_key].ref))
         return rows
 
     def tables(self) -> dict[str, str]:
@@ -172,8 +206,9 @@ class Results:
             rows.append([name, " -> ".join(e.get("plan_names", [])) or "-", e.get("replans", "-"),
                          f"{e.get('convert_time_s', float('nan')):.1f}", f"{e.get('script_time_s', float('nan')):.1f}",
                          (f"{100 * e['execution']['position_error_m']:.1f} cm / {e['execution']['angle_error_deg']:.0f} deg"
-                          if e.get("execution") else "-")])
-        out["experiments"] = markdown_table(["experiment", "plan", "IK re-plans", "IK s", "OMPL s", "final error"], rows)
+                          if e.get("execution") else "-"), _replaces(e["execution"]) if e.get("execution") else "-"])
+        out["experiments"] = markdown_table(["experiment", "plan", "IK re-plans", "IK s", "OMPL s", "final error",
+                                             "re-places (monitor)"], rows)
         leg_rows = [[name, l["leg"] + 1, l["step"], f"{100 * l['end_deviation_m']:.1f}", f"{100 * l['max_deviation_m']:.1f}",
                      "yes" if l["end_deviation_m"] <= TOL_POSITION else "no"]
                     for name, e in self.experiments.items() for l in (e.get("execution") or {}).get("legs", [])]
@@ -270,9 +305,23 @@ class Results:
                          "; the planner still went through the table."))
             ex = e.get("execution")
             if ex:
-                s += (f" In SAPIEN the cylinder ended {100 * ex['position_error_m']:.1f} cm and "
-                      f"{ex['angle_error_deg']:.0f} deg from the target after {ex['segments_done']} of "
-                      f"{ex['segments_total']} segments ({'success' if ex['success'] else 'failure'}).")
+                ol = _open_loop(ex)
+                if ex.get("recoveries"):
+                    s += (f" In SAPIEN the plan alone left the cylinder {100 * ol['error_m']:.1f} cm and "
+                          f"{ol['angle_deg']:.0f} deg from the target{' (dropped: the monitor stopped it)' if ol['dropped'] else ''}. "
+                          f"The monitor then re-planned from the observed pose and re-placed it: "
+                          + "; ".join(f"{k + 1}) from {100 * r['position_error_m']:.1f} cm"
+                                      f"{' after a drop' if r.get('after_drop') else ''}, "
+                                      + (" -> ".join(r["script"]["legs"]) if isinstance(r.get("script"), dict)
+                                         else f"not planned ({r.get('script') or (e.get('recovery_plans') or ['-'])[-1]})")
+                                      for k, r in enumerate(ex["recoveries"]))
+                          + f". It ended {100 * ex['position_error_m']:.1f} cm and {ex['angle_error_deg']:.0f} deg "
+                          f"from the target after {ex['segments_done']} of {ex['segments_total']} segments "
+                          f"({'success' if ex['success'] else 'failure'}).")
+                else:
+                    s += (f" In SAPIEN the cylinder ended {100 * ex['position_error_m']:.1f} cm and "
+                          f"{ex['angle_error_deg']:.0f} deg from the target after {ex['segments_done']} of "
+                          f"{ex['segments_total']} segments ({'success' if ex['success'] else 'failure'}).")
                 legs = ex.get("legs", [])
                 if legs:
                     s += " Object deviation from the planned pose at the end of each leg: " + "; ".join(
@@ -292,7 +341,9 @@ class Results:
                 "**Other seeds.** The seed sets the IK seed table, the exchange poses and RRT-Connect; the database "
                 "stays. Over the seeds " + ", ".join(str(x) for x in sorted({r["seed"] for r in self.robustness["runs"]}))
                 + ": " + "; ".join(f"{n} ends within tolerance in {sm['within_tolerance']} of {sm['runs']} runs "
-                                   f"(median error {100 * sm['median_error_m']:.1f} cm)" for n, sm in rb.items())
+                                   f"(median error {100 * sm['median_error_m']:.1f} cm; the plan alone, before the "
+                                   f"monitor's re-places: {sm.get('open_loop_within', 0)} of {sm['runs']})"
+                                   for n, sm in rb.items())
                 + "; the robustness table lists each run.")
         lines.append(
             "**Differences.** Our table is centred in front of the robot (the MODEL-FACTS table centre leaves the "
@@ -325,7 +376,15 @@ class Results:
             "off while closing and lost it on the lift (34.9 cm final). The approach now turns with the can's "
             "observed yaw, and a put-down's descent turns the held lying can back onto the plan; Exp 2 then "
             "completes. What remains is the last release: opening on the lying can pushes it about 3.6 cm and "
-            "turns it 10 deg.")
+            "turns it 10 deg. "
+            f"Beyond the paper, the monitor closes the loop on the outcome (up to {self.params.get('recoveries', 0)} "
+            "times per run): a run that ends off the target, or that it stopped at a drop (the robot then opens its "
+            "hands and goes home), is re-planned from the observed pose and the re-place runs on in the same scene. "
+            "The semantic state does not see where in its workspace the object lies, so a re-place onto the target "
+            "from a few cm away is the cheapest cycle through a hand. Measured in paper mode while building it: Exp 1's "
+            "seeds 1, 2 and 4 (2.1-3.4 cm off by the plan alone) came within tolerance after one or two re-places; "
+            "Exp 2's re-places of the lying can ended 3.4-5.4 cm off, or dropped it in the short carry, each ending "
+            "with the same release.")
         return "\n\n".join(lines)
 
 
@@ -373,8 +432,28 @@ def _plan_and_execute(name: str, snap, G, robot, params: Params, seed: int, exec
     e["segments"] = [sg.to_dict() for sg in script.segments]
     log(f"[A.6] {name}: {len(script.segments)} segments from RRT-Connect in {e['script_time_s']:.1f} s")
     xp = execution.ExecParams(dt=params.exec_dt, joint_speed=params.joint_speed,
-                              hand_joint_armature=params.hand_joint_armature)
-    r = execution.execute(script, robot, xp, record=record)
+                              hand_joint_armature=params.hand_joint_armature, goal_tol=TOL_POSITION,
+                              goal_tol_deg=TOL_ANGLE_DEG, recoveries=params.recoveries)
+
+    def recover(T_obs):
+        """A re-place from the observed pose onto the target (``Params.recoveries``)."""
+        n = len(e.setdefault("recovery_plans", []))
+        try:
+            s2 = conversion.cartesian_to_semantic(snap, T_obs)
+            cp2 = conversion.plan_and_convert(G, snap, robot, s2, g, T_obs, T_g, seed=seed + 1000 * (n + 1),
+                                              end_over_end=True, move_object=True)
+            sc = execution.build_script(snap, robot, cp2, time_limit=params.ompl_time_limit, seed=seed + 1000 * (n + 1))
+        except (conversion.ConversionError, planner.NoPathError, execution.MotionPlanningError) as err:
+            e["recovery_plans"].append(f"no re-place from the observed pose ({err})")
+            log(f"[A.6] {name}: {e['recovery_plans'][-1]}")
+            return None
+        e["recovery_plans"].append(" -> ".join(f"{snap.grasps[x.g].name}/{snap.workspaces[x.w].name}"
+                                               for x in cp2.plan.states))
+        log(f"[A.6] {name}: re-place {n + 1} from {100 * np.linalg.norm(T_obs[:3, 3] - T_g[:3, 3]):.1f} cm off: "
+            f"{e['recovery_plans'][-1]}")
+        return sc
+
+    r = execution.execute(script, robot, xp, record=record, recover=recover)
     e["execution"] = r.to_dict()
     e["_track"] = r.object_track
     return e, r
@@ -385,11 +464,12 @@ def robustness_table(robustness: dict) -> str:
     from pacman_lab.core.tables import markdown_table
 
     return markdown_table(
-        ["experiment", "seed", "plan", "final error", "segments", f"<= {100 * TOL_POSITION:.0f} cm / {TOL_ANGLE_DEG:.0f} deg"],
+        ["experiment", "seed", "plan", "final error", "segments", "re-places (monitor)",
+         f"<= {100 * TOL_POSITION:.0f} cm / {TOL_ANGLE_DEG:.0f} deg"],
         [[r["experiment"], r["seed"], " -> ".join(r["plan_names"]) or r["error"] or "-",
           f"{100 * r['position_error_m']:.1f} cm / {r['angle_error_deg']:.0f} deg" if r["executed"]
           else f"not executed: {r['error']}" if r["error"] and r["plan_names"] else "-",
-          f"{r['segments_done']} / {r['segments_total']}" if r["executed"] else "-",
+          f"{r['segments_done']} / {r['segments_total']}" if r["executed"] else "-", r.get("re_places", "-"),
           "yes" if r["success"] else "no"] for r in robustness.get("runs", [])])
 
 
@@ -400,7 +480,8 @@ def _robust_row(name: str, seed: int, e: dict) -> dict:
             "position_error_m": ex["position_error_m"] if ex else float("nan"),
             "angle_error_deg": ex["angle_error_deg"] if ex else float("nan"),
             "segments_done": ex["segments_done"] if ex else 0, "segments_total": ex["segments_total"] if ex else 0,
-            "success": bool(ex and ex["success"])}
+            "success": bool(ex and ex["success"]), "re_places": _replaces(ex) if ex else "-",
+            "open_loop_success": bool(ex and _open_loop(ex)["success"])}
 
 
 def _robust_job(job: tuple) -> dict:
@@ -441,6 +522,7 @@ def _robustness(db_path: Path, params: Params, experiments: dict, progress: bool
         rows = [r for r in runs if r["experiment"] == name]
         errs = [r["position_error_m"] for r in rows if r["executed"]]
         summary[name] = {"runs": len(rows), "within_tolerance": sum(r["success"] for r in rows),
+                         "open_loop_within": sum(r.get("open_loop_success", False) for r in rows),
                          "median_error_m": float(np.median(errs)) if errs else float("nan")}
     return {"runs": runs, "summary": summary}
 
@@ -604,7 +686,8 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> Resul
                 res._scenes[name] = r.html
             log(f"[A.6] {name}: object {100 * r.position_error:.1f} cm / {np.rad2deg(r.angle_error):.0f} deg from target "
                 f"({'success' if r.success else 'failure'}), {r.sim_time:.0f} s simulated in {r.wall_time:.0f} s")
-            if r.monitor_events and params.monitor_replan:
+            if r.monitor_events and params.monitor_replan and not r.recoveries:
+                # plan only (re-places off): the re-plan from the first drop's observed pose
                 T_obs = np.asarray(r.monitor_events[0]["observed"], float)
                 cp = e["_cp"]
                 try:

@@ -95,6 +95,14 @@ def cartesian_to_semantic(db: Snapshot, T_obj: np.ndarray, object_id: int = 1, t
 # ------------------------------------------------------------------------------------------
 # Sec. IV-D
 # ------------------------------------------------------------------------------------------
+# IK seeds added for a second conversion before an arc is removed (``plan_and_convert``).
+# Measured, exp2 (paper database): with the robot's 600 seeds per arm, seeds 3 and 4 lost their
+# only route (the left put-down at the target; the right put-down in Shared). With 1,400 more
+# seed 3 converts; seed 4 does not, with 3,400 or 6,000 more either: its put-down fails on the
+# straight carry from the IK branch of the pick before it, which more seeds for the put-down do
+# not change (that would take backtracking over the earlier steps). Seed 0 never fails, so it
+# never reaches the wider search.
+WIDER_IK = 1400
 @dataclass
 class Step:
     """One command of the simplified plan. ``kind``: ``move`` or ``transition``."""
@@ -469,16 +477,25 @@ def semantic_to_cartesian(db: Snapshot, robot: DualArm, p: Plan, T_start: np.nda
 
 def plan_and_convert(G: nx.DiGraph, db: Snapshot, robot: DualArm, start: State, target: State,
                      T_start: np.ndarray, T_goal: np.ndarray, seed: int = 0, max_replans: int = 30,
-                     end_over_end: bool = False) -> CartesianPlan:
-    """Dijkstra, conversion, and re-planning without the arcs whose IK failed (Sec. IV-D)."""
+                     end_over_end: bool = False, move_object: bool = False, wider_ik: int = WIDER_IK) -> CartesianPlan:
+    """Dijkstra, conversion, and re-planning without the arcs whose IK failed (Sec. IV-D).
+
+    ``move_object``: see :func:`planner.plan` (a re-place onto the target pose). ``wider_ik``:
+    before an arc counts as infeasible, the conversion runs again with this many more IK seeds
+    (``robot.wider_ik``, where the robot has it); 0: off."""
     H = G.copy()
     removed = []
     for k in range(max_replans + 1):
         try:
-            p = plan(H, start, target)
+            p = plan(H, start, target, move_object=move_object)
         except NoPathError as err:
             raise NoPathError(f"{err} after removing {len(removed)} arcs that failed IK") from None
         cp, bad = semantic_to_cartesian(db, robot, p, T_start, T_goal, seed=seed, end_over_end=end_over_end)
+        if cp is None and wider_ik > 0 and hasattr(robot, "wider_ik"):
+            # the local IK search (Sec. IV-D) is incomplete: a failure with the robot's own seeds
+            # is not yet proof that the arc has no solution
+            with robot.wider_ik(wider_ik):
+                cp, bad = semantic_to_cartesian(db, robot, p, T_start, T_goal, seed=seed, end_over_end=end_over_end)
         if cp is not None:
             p.removed_arcs, p.replans = removed, k
             return cp

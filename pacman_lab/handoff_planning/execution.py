@@ -18,7 +18,7 @@
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -387,6 +387,43 @@ def build_script(db: Snapshot, robot: VitoPlanner, cp: CartesianPlan, eta_close:
     return Script(segs, home, cp.T_start, cp.T_goal, time.perf_counter() - t0, legs)
 
 
+def homing_segments(robot: VitoPlanner, q: np.ndarray, closed: list[int], T_obj: np.ndarray,
+                    time_limit: float = 5.0, seed: int = 0, rise: float = 0.1) -> list[Segment]:
+    """Segments that bring the robot home from ``q`` after a drop (the monitor's recovery).
+
+    The ``closed`` hands open, then each arm off its home pose rises ``rise`` straight up (its
+    fingers may still touch the object or the table) and goes home on the joint-space line, or by
+    RRT-Connect when that collides with the object at its observed pose ``T_obj``. No segment
+    expects an object pose: the object is not moved on purpose here."""
+    home = robot.home()
+    q = np.asarray(q, float).copy()
+    segs = [Segment("open", a, eta=0.0) for a in closed]
+    for arm in SIDES:
+        idx = robot.arm_index[arm]
+        if np.max(np.abs(q[idx] - home[idx])) < 1e-6:
+            continue
+        T_up = robot.kin.frame_pose(q, robot.palm_frame(arm))
+        T_up[2, 3] += rise
+        # unchecked: the hand starts where it stopped, touching the object or the table (measured,
+        # exp2 seed 1: opened at a put-down, no collision-free start for the way home)
+        up_path = robot.straight_line(arm, q, T_up, None)
+        if up_path is not None:
+            segs.append(Segment("retreat", arm, up_path))
+            q = up_path[-1].copy()
+        goal = q.copy()
+        goal[idx] = home[idx]
+
+        def valid(x, arm=arm):
+            return robot.collision_free(x, T_obj, holding=(), moving=arm)
+
+        line = densify(np.array([q, goal]), 0.01)
+        path = densify(line, 0.05) if all(valid(x) for x in line[1:]) else rrt_connect(robot, q, goal, arm, valid,
+                                                                                         time_limit, seed + arm)
+        segs.append(Segment("move", arm, path))
+        q = path[-1].copy()
+    return segs
+
+
 # ------------------------------------------------------------------------------------------
 # SAPIEN
 # ------------------------------------------------------------------------------------------
@@ -485,6 +522,22 @@ class ExecParams:
     # deg); final 3.7 cm / 11 deg instead of 4.4 cm / 18 deg (the rest: the release pushes the
     # can 3.6 cm / 10 deg as the hand opens). Exp 1 unchanged (1.0 cm / 0 deg).
     place_correct_yaw_max_deg: float = 30.0
+    # beyond the paper: a put-down by a hand that has put the can down before aims short by the
+    # horizontal push its last release gave the can (from the end of the descent to the end of the
+    # retreat), expressed in the palm frame of that put-down and turned into the new one. The push
+    # repeats there: exp2's left releases (paper, seed 0) moved the lying can 3.7 cm along +y and,
+    # with the palm turned round in a re-place, 3.5 cm along -y, both (-1.5, -0.9, 3.3) /
+    # (-1.4, -0.4, 3.2) cm in the palm frame. Only re-places put down twice with one hand here.
+    # Measured (paper, re-places on): exp2 seed 0 ends 0.7 cm / 8 deg with it (3.4 cm / 4 deg
+    # without), seed 3 0.8 cm / 9 deg (1.0 cm / 13 deg).
+    # "lying": for a lying can only; "all": also a standing one (exp1 seeds 1, 2: 0.5, 0.6 cm
+    # instead of 1.4, 1.4), which it tipped in two others (seeds 3, 4: 10.5 and 14.1 cm, tipped
+    # 90 deg; without it 1.7 and 1.9 cm); "off".
+    release_learning: str = "lying"
+
+    def __post_init__(self):
+        if self.release_learning not in ("off", "lying", "all"):
+            raise ValueError(f"ExecParams.release_learning must be 'off', 'lying' or 'all', not {self.release_learning!r}")
     settle_time: float = 0.3  # s after each segment
     arm_stiffness: float = 3000.0  # N m / rad (position-controlled LWR)
     arm_damping: float = 150.0
@@ -498,6 +551,10 @@ class ExecParams:
     object_angular_damping: float = 20.0  # 1/s (rolling resistance, see ``_add_cylinder``)
     record_every: int = 25  # steps between animation frames
     slip_tol: float = 0.05  # m: monitor threshold on the object's deviation from the expected pose
+    goal_tol: float = 0.02  # m: the object ends within this of the target (success) ...
+    goal_tol_deg: float = 10.0  # ... and its axis within this angle
+    recoveries: int = 0  # re-places (``execute``'s ``recover``) when a script ends with the object off its target
+    recovery_plan_time: float = 5.0  # s per RRT-Connect query of the way home after a drop (``homing_segments``)
 
 
 @dataclass
@@ -515,13 +572,14 @@ class ExecResult:
     html: str = ""
     segment_log: list = field(default_factory=list)  # per segment: object position, deviation, touching links
     legs: list = field(default_factory=list)  # per exchange: object deviation at its end and its worst
+    recoveries: list = field(default_factory=list)  # re-places after the script (``execute``'s ``recover``)
 
     def to_dict(self):
         return {"T_final": self.T_final.tolist(), "position_error_m": self.position_error,
                 "angle_error_deg": float(np.rad2deg(self.angle_error)), "success": self.success,
                 "segments_done": self.segments_done, "segments_total": self.segments_total,
                 "sim_time_s": self.sim_time, "wall_time_s": self.wall_time, "monitor_events": self.monitor_events,
-                "segment_log": self.segment_log, "legs": self.legs}
+                "segment_log": self.segment_log, "legs": self.legs, "recoveries": self.recoveries}
 
 
 def pose_error(T: np.ndarray, T_goal: np.ndarray, axis=(0.0, 0.0, 1.0), end_over_end: bool = True) -> tuple[float, float]:
@@ -586,10 +644,17 @@ def _add_cylinder(scene, robot: VitoPlanner, params: ExecParams, T):
 
 
 def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(), record: bool = True,
-            monitor: bool = True, perturb=None, debug: bool = False) -> ExecResult:
+            monitor: bool = True, perturb=None, debug: bool = False, recover=None) -> ExecResult:
     """Run ``script`` in SAPIEN and measure where the cylinder ends.
 
-    ``perturb(step_index, scene, object_entity)``: optional disturbance hook (the monitor test)."""
+    ``perturb(step_index, scene, object_entity)``: optional disturbance hook (the monitor test).
+    ``recover(T_observed) -> Script | None`` (beyond the paper): when the script has run to its
+    end but the object lies beyond ``params.goal_tol`` / ``goal_tol_deg`` of ``script.T_goal``,
+    or the monitor stopped it (a drop), a new script from the observed pose (planned by the
+    caller, from the robot's home, where every script ends) runs on in the same scene, up to
+    ``params.recoveries`` times; after a drop the robot first opens its hands and goes home
+    (:func:`homing_segments`). The run succeeds if the object ends on target and the last
+    script ran to its end."""
     import sapien
 
     from pacman_lab.robots.softhand import SoftHand, SynergyDrive
@@ -671,6 +736,14 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
     last_cmd: dict = {}  # arm -> last commanded joint targets
     seg_log = []
     done = 0
+    segments, leg_names = list(script.segments), list(script.legs)  # grows by the recoveries' scripts
+    recoveries = []
+    skipped = 0  # segments of a stopped script that were not run (a recovery took over)
+    stopped = False  # the monitor stopped the current script (a drop)
+    placed: dict = {}  # arm -> (object position, palm rotation) at the end of its put-down's descent
+    released = None  # arm whose put-down completes with the current segment
+    release_offset: dict = {}  # arm -> the push of its last release, palm frame (``release_learning``)
+    aimed: dict = {}  # put-down descents aimed short by a learned release push (segment -> m)
 
     def idx_key(arm):
         return robot.arm_index[arm].tobytes()
@@ -819,12 +892,55 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
                 return np.vstack([shift, line])
         return seg.path
 
-    for k, seg in enumerate(script.segments):
+    k = -1
+    while True:
+        k += 1
+        if k == len(segments) or stopped:
+            # the script is done or stopped by the monitor: put the object back onto the target
+            # if it lies off it, from the observed pose
+            if recover is None or len(recoveries) >= params.recoveries:
+                break
+            T_now = _from_sapien_pose(obj.get_pose())
+            pe, ae = pose_error(T_now, script.T_goal)
+            if not stopped and pe <= params.goal_tol and ae <= np.deg2rad(params.goal_tol_deg):
+                break
+            rec = {"after_segment": k - 1, "after_drop": stopped, "position_error_m": pe,
+                   "angle_error_deg": float(np.rad2deg(ae))}
+            recoveries.append(rec)
+            q_now = script.q0.copy()
+            for a in SIDES:
+                if idx_key(a) in last_cmd:
+                    q_now[robot.arm_index[a]] = last_cmd[idx_key(a)]
+            prefix = []
+            if stopped:
+                closed = [a for a in SIDES if (hands[a].eta or 0.0) > 0.0]
+                try:
+                    prefix = homing_segments(robot, q_now, closed, T_now, params.recovery_plan_time, nstep)
+                except MotionPlanningError as err:
+                    rec["script"] = f"no way home ({err})"
+                    break
+                q_now = robot.home()
+            new = recover(T_now)
+            if new is None:
+                rec["script"] = None
+                break
+            if np.max(np.abs(q_now[arm_idx] - new.q0[arm_idx])) > 1e-3:
+                raise RuntimeError("a recovery script must start where the robot is (its home, the end of every script)")
+            rec["script"] = {"segments": len(prefix) + len(new.segments), "legs": list(new.legs)}
+            if stopped:
+                skipped += len(segments) - k
+                del segments[k:]
+                stopped = False
+            lid = len(leg_names)
+            segments += [replace(sg, leg=lid) for sg in prefix]
+            segments += [replace(sg, leg=None if sg.leg is None else sg.leg + lid) for sg in new.segments]
+            leg_names += [f"re-place {len(recoveries)}: {x}" for x in new.legs] if new.legs else []
+        seg = segments[k]
         if seg.path is not None:
             idx = robot.arm_index[seg.arm]
 
-            put_down = (seg.kind == "retreat" and k >= 2 and script.segments[k - 1].kind == "open"
-                        and script.segments[k - 2].kind == "descend" and script.segments[k - 1].arm == seg.arm)
+            put_down = (seg.kind == "retreat" and k >= 2 and segments[k - 1].kind == "open"
+                        and segments[k - 2].kind == "descend" and segments[k - 1].arm == seg.arm)
 
             def run_path(path):
                 if not (put_down and params.release_guard > 0):
@@ -881,6 +997,20 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
                 d[2] = 0.0
                 yaw = lying_yaw(_from_sapien_pose(obj.get_pose())[:2, 2], seg.T_obj_expected[:2, 2],
                                 params.place_correct_yaw_max_deg)  # the can's in-hand yaw off the plan
+                lying = np.linalg.norm(_from_sapien_pose(obj.get_pose())[:2, 2]) > 0.7  # the can's axis horizontal
+                if seg.arm in release_offset and (params.release_learning == "all" or
+                                                  (params.release_learning == "lying" and lying)):
+                    # this hand has put the can down before: aim short by what that release did
+                    # (in the palm frame, turned with the descent: see ``release_learning``)
+                    c, s_ = np.cos(yaw), np.sin(yaw)
+                    R = np.array([[c, -s_, 0.0], [s_, c, 0.0], [0.0, 0.0, 1.0]]) @ robot.kin.frame_pose(
+                        seg.path[-1], robot.palm_frame(seg.arm))[:3, :3]
+                    aim = -(R @ release_offset[seg.arm])
+                    aim[2] = 0.0
+                    d = d + aim
+                    if np.linalg.norm(d) >= params.place_correct_max:
+                        d *= 0.95 * params.place_correct_max / np.linalg.norm(d)
+                    aimed[k] = float(np.linalg.norm(aim))
                 run_path(shifted_path(seg, k, d, params.place_correct_max, 5, yaw, np.asarray(obj.get_pose().p, float)))
             elif seg.kind in ("lift", "retreat") and idx.tobytes() in last_cmd and \
                     np.max(np.abs(last_cmd[idx.tobytes()] - seg.path[0][idx])) > 1e-6:
@@ -914,10 +1044,18 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
                     step(int(0.05 / params.dt))
                     q_cmd, lowered = ext[-1].copy(), lowered + params.place_step
                 lowered_by[k] = lowered
+            if seg.kind == "descend" and seg.holder == seg.arm:
+                # where the can was put, and the palm then: the release's push is measured from here
+                q_end = seg.path[-1].copy()
+                q_end[idx] = last_cmd[idx_key(seg.arm)]
+                placed[seg.arm] = (np.asarray(obj.get_pose().p, float),
+                                   robot.kin.frame_pose(q_end, robot.palm_frame(seg.arm))[:3, :3])
+            if put_down and seg.arm in placed:
+                released = seg.arm  # the put-down is complete after this retreat's settling
         else:
             drive = hands[seg.arm]
             eta0 = float(drive.eta or 0.0)
-            prev = script.segments[k - 1] if k > 0 else None
+            prev = segments[k - 1] if k > 0 else None
             if (seg.kind == "open" and params.release_lift > 0 and prev is not None and prev.kind == "descend"
                     and prev.arm == seg.arm and idx_key(seg.arm) in last_cmd):
                 # a put-down ends with the arm pressing the can onto the table (the descent goes to
@@ -987,11 +1125,18 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
             perturb(k, scene, obj)
         done = k + 1
         T_now = _from_sapien_pose(obj.get_pose())
+        if released is not None:
+            p0, R0 = placed.pop(released)
+            push = T_now[:3, 3] - p0
+            push[2] = 0.0
+            release_offset[released] = R0.T @ push  # in the palm frame of that put-down
+            released = None
         touch = sorted({c.a for c in contacts_between(scene, lambda n: n.endswith("_link") and "hand" in n, "cylinder")})
         seg_log.append({"segment": k, "kind": seg.kind, "arm": SIDES[seg.arm], "t": nstep * params.dt,
                         "lowered_m": lowered_by.get(k, 0.0), "approach_shifted_m": shifted.get(k, 0.0),
                         "approach_turned_deg": float(np.rad2deg(turned.get(k, 0.0))),
                         "retreat_retries": released_retries.get(k, 0), "release_yield_m": yielded_by.get(k, 0.0),
+                        "release_aim_m": aimed.get(k, 0.0),
                         "object_xyz": T_now[:3, 3].tolist(),
                         "deviation_m": (float(np.linalg.norm(T_now[:3, 3] - seg.T_obj_expected[:3, 3]))
                                         if seg.T_obj_expected is not None else None),
@@ -1002,12 +1147,12 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
             dev = float(np.linalg.norm(T_now[:3, 3] - seg.T_obj_expected[:3, 3]))
             if dev > params.slip_tol:
                 events.append({"segment": k, "kind": seg.kind, "deviation_m": dev, "observed": T_now.tolist()})
-                break
+                stopped = True
     T_final = _from_sapien_pose(obj.get_pose())
     pe, ae = pose_error(T_final, script.T_goal)
     legs = []
-    for li, name in enumerate(script.legs):
-        logs = [l for l, sg in zip(seg_log, script.segments) if sg.leg == li and l["deviation_m"] is not None]
+    for li, name in enumerate(leg_names):
+        logs = [l for l, sg in zip(seg_log, segments) if sg.leg == li and l["deviation_m"] is not None]
         if logs:
             legs.append({"leg": li, "step": name, "segments": len(logs), "end_deviation_m": logs[-1]["deviation_m"],
                          "max_deviation_m": max(l["deviation_m"] for l in logs), "object_xyz": logs[-1]["object_xyz"]})
@@ -1015,6 +1160,6 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
     if record and frames:
         viz.animate(frames, fps=1.0 / (params.dt * params.record_every))
         html = viz.to_html("A.6 handoff execution")
-    return ExecResult(T_final, pe, ae, bool(pe <= 0.02 and ae <= np.deg2rad(10.0) and not events), done,
-                      len(script.segments), nstep * params.dt, time.perf_counter() - t_wall, events, track, html,
-                      seg_log, legs)
+    ok = bool(pe <= params.goal_tol and ae <= np.deg2rad(params.goal_tol_deg) and not stopped)
+    return ExecResult(T_final, pe, ae, ok, done, len(segments) + skipped, nstep * params.dt, time.perf_counter() - t_wall,
+                      events, track, html, seg_log, legs, recoveries)

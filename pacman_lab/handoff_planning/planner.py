@@ -51,14 +51,34 @@ def _check_states(G: nx.DiGraph, start: State, target: State) -> None:
             raise NoPathError(f"{name} state {State(*s)} is not a node of the graph")
 
 
-def plan(G: nx.DiGraph, start: State, target: State) -> Plan:
-    """Dijkstra shortest path ``start -> target``; :class:`NoPathError` names both states."""
+def plan(G: nx.DiGraph, start: State, target: State, move_object: bool = False) -> Plan:
+    """Dijkstra shortest path ``start -> target``; :class:`NoPathError` names both states.
+
+    ``move_object``: the plan must take the object up even if ``start == target``. The semantic
+    state does not see where in its workspace the object lies (Sec. IV-B), so putting an object
+    back onto its target pose from a few cm away (the execution monitor's re-place, beyond the
+    paper) is the same state at both ends: the plan is then the cheapest cycle, one arc to a
+    successor and Dijkstra back."""
     start, target = State(*start), State(*target)
     _check_states(G, start, target)
-    try:
-        cost, path = nx.single_source_dijkstra(G, start, target, weight="weight")
-    except nx.NetworkXNoPath:
-        raise NoPathError(f"no path from {start} to {target}") from None
+    if move_object and start == target:
+        best = None
+        for n in G.successors(start):
+            try:
+                c, path = nx.single_source_dijkstra(G, n, target, weight="weight")
+            except nx.NetworkXNoPath:
+                continue
+            c += G.edges[start, n]["weight"]
+            if best is None or c < best[0]:
+                best = (c, [start, *path])
+        if best is None:
+            raise NoPathError(f"no path from {start} back to itself through another state")
+        cost, path = best
+    else:
+        try:
+            cost, path = nx.single_source_dijkstra(G, start, target, weight="weight")
+        except nx.NetworkXNoPath:
+            raise NoPathError(f"no path from {start} to {target}") from None
     return Plan(list(path), float(cost), [G.edges[a, b]["type"] for a, b in zip(path[:-1], path[1:])])
 
 

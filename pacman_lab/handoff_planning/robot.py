@@ -19,6 +19,7 @@ object it holds, the object and the table it rests on) are not checked.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from contextlib import contextmanager
 from functools import cached_property
 
 import numpy as np
@@ -41,6 +42,7 @@ class VitoPlanner:
 
     seed: int = 0
     n_seed_samples: int = 600
+    extra_seed_samples: int = 0  # IK seeds drawn after those (``wider_ik``), which stay unchanged
     ik_iters: int = 100
     n_ik_starts: int = 6
     object_radius: float = builders.CYLINDER_RADIUS
@@ -135,10 +137,13 @@ class VitoPlanner:
     @cached_property
     def _seed_table(self) -> dict[int, tuple[np.ndarray, np.ndarray]]:
         rng = np.random.default_rng(self.seed)
+        rng_extra = np.random.default_rng([self.seed, 1])  # its own stream: the first seeds stay
         out = {}
         for ee, idx in self.arm_index.items():
             lo, hi = self.kin.lower[idx], self.kin.upper[idx]
             Q = rng.uniform(lo, hi, size=(self.n_seed_samples, len(idx)))
+            if self.extra_seed_samples:
+                Q = np.vstack([Q, rng_extra.uniform(lo, hi, size=(self.extra_seed_samples, len(idx)))])
             P = np.empty((len(Q), 4, 4))
             q = np.zeros(self.kin.nq)
             for k, qa in enumerate(Q):
@@ -146,6 +151,18 @@ class VitoPlanner:
                 P[k] = self.kin.frame_pose(q, self.palm_frame(ee))
             out[ee] = (Q, P)
         return out
+
+    @contextmanager
+    def wider_ik(self, extra: int):
+        """Within the block, ``extra`` more IK seeds (``extra_seed_samples``); restored after."""
+        old = self.extra_seed_samples
+        self.extra_seed_samples = int(extra)
+        self.__dict__.pop("_seed_table", None)
+        try:
+            yield self
+        finally:
+            self.extra_seed_samples = old
+            self.__dict__.pop("_seed_table", None)
 
     def ik(self, ee: int, T_palm: np.ndarray, q_seed: np.ndarray, valid=None,
            limit_margin: float | None = None) -> tuple[np.ndarray, bool]:
