@@ -1,6 +1,7 @@
 """Benchmark of chapter 07 (A.7): solve time per task, SX vs MX graphs, linear solvers, growth with N.
 
 Usage:  OMP_NUM_THREADS=1 python benchmarks/bench_contact_optimisation.py [--paper] [--tasks a,b] [--quick] [--only-tasks]
+        [--only-midpoints] [--only-unscaled TASK]
 
 * per task, solved as the chapter solves it: IPOPT iterations, status and solve time and the
   problem size n beside the paper's (``--paper``: the paper's N = 180/160/200 warm-started from the
@@ -13,7 +14,10 @@ Usage:  OMP_NUM_THREADS=1 python benchmarks/bench_contact_optimisation.py [--pap
 * lifted vs condensed midpoints (x_bar_k of eq. 6 a variable, or substituted by (x_k + x_k+1)/2):
   disk_env solved directly (full homotopy) at ``--midpoints-N``: iterations, time, objective and
   the funnel excess of the optimum reached;
-* growth with N on one task.
+* growth with N on one task;
+* ``--only-unscaled``: one task's paper-N stage with MUMPS scaling the KKT matrix and without it
+  (``chapter.Params.unscaled_fine``), from the same coarse solution: iterations, time per
+  iteration and their ratio.
 Results are written to benchmarks/results/contact_optimisation.json (all ratios from one run).
 """
 from __future__ import annotations
@@ -70,6 +74,20 @@ def _midpoints(N: int) -> list[dict]:
     return rows
 
 
+def _unscaled(task: str, params) -> dict:
+    """The task solved as the chapter solves it, its paper-N stage with and without MUMPS's scaling."""
+    rows = {}
+    for name, tasks in (("scaled", ()), ("unscaled", (task,))):
+        r = _solve_chapter(task, dataclasses.replace(params, unscaled_fine=tasks))
+        r["ms_per_iteration_at_N"] = 1e3 * r["solve_s_at_N"] / max(1, r["iterations_at_N"])
+        rows[name] = r
+        print("unscaled" if tasks else "scaled", task, r["status"], r["iterations_at_N"],
+              f"{r['solve_s_at_N']:.1f}s at N", flush=True)
+    rows["time_at_N_ratio"] = rows["unscaled"]["solve_s_at_N"] / rows["scaled"]["solve_s_at_N"]
+    rows["ms_per_iteration_ratio"] = rows["unscaled"]["ms_per_iteration_at_N"] / rows["scaled"]["ms_per_iteration_at_N"]
+    return rows
+
+
 def _solve_chapter(task: str, params) -> dict:
     """One task exactly as the chapter solves it (paper mode: coarse-to-fine warm start)."""
     N = params.n_of(task)
@@ -94,6 +112,8 @@ def main(argv=None):
                     help="only the per-task solves; merged into the existing results file (one task at a time)")
     ap.add_argument("--midpoints-N", type=int, default=40, help="N of the lifted/condensed comparison")
     ap.add_argument("--only-midpoints", action="store_true", help="only that comparison (merged into the results)")
+    ap.add_argument("--only-unscaled", default=None, metavar="TASK",
+                    help="only the scaled/unscaled comparison of TASK's paper-N stage (merged into the results)")
     ap.add_argument("--max-wall", type=float, default=None, help="s per IPOPT call (the capped status is recorded)")
     args = ap.parse_args(argv)
     params = ch.Params.paper() if args.paper else ch.Params.fast()
@@ -106,6 +126,11 @@ def main(argv=None):
                 "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())})
     out.pop("mode", None)
 
+    if args.only_unscaled:
+        out.setdefault("unscaled_fine", {})[args.only_unscaled] = _unscaled(args.only_unscaled, ch.Params.paper())
+        path.write_text(json.dumps(out, indent=1))
+        print(path)
+        return 0
     if args.only_midpoints:
         out.setdefault("midpoints", {})[str(args.midpoints_N)] = _midpoints(args.midpoints_N)
         path.write_text(json.dumps(out, indent=1))

@@ -117,6 +117,10 @@ class Params:
     # 1,484, 90 -> 1,188, 58. Not for disk_three (1,324 it -> the 1,500 cap, f 0.17 -> 319) nor
     # capsule_gripper (the cap either way, 111 -> 126 s). Unscaled in every stage as well, the
     # coarse solutions change and the fine stages with them (see the record above FINE_STAGE_IPOPT).
+    # Also measured on disk_three_ts's fine stage, unscaled: PORD or METIS ordering, the same 1,188
+    # iterations in 66-67 s; velocities of the fine guess from its q differences (eq. 8a) instead
+    # of interpolated, the 1,500 cap (85 s). An intermediate level: disk_three 40 -> 100 -> 200
+    # 974 + 806 iterations (88 s), disk_three_ts 20 -> 60 -> 200 1,471 + 1,197 (73 s).
     unscaled_fine: tuple[str, ...] = ("disk_env", "disk_env_lift", "disk_three_ts")
 
     @classmethod
