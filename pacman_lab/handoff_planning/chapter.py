@@ -381,10 +381,12 @@ class Results:
             "times per run): a run that ends off the target, or that it stopped at a drop (the robot then opens its "
             "hands and goes home), is re-planned from the observed pose and the re-place runs on in the same scene. "
             "The semantic state does not see where in its workspace the object lies, so a re-place onto the target "
-            "from a few cm away is the cheapest cycle through a hand. Measured in paper mode while building it: Exp 1's "
-            "seeds 1, 2 and 4 (2.1-3.4 cm off by the plan alone) came within tolerance after one or two re-places; "
-            "Exp 2's re-places of the lying can ended 3.4-5.4 cm off, or dropped it in the short carry, each ending "
-            "with the same release.")
+            "from a few cm away is the cheapest cycle through a hand. Each re-place ends with a release again; for the "
+            "lying can that release's push repeats in the palm frame (exp2, measured: 3.7 cm along +y and, with the "
+            "palm turned round, 3.5 cm along -y, the same vector in the palm), so a hand that has put the can down "
+            "before aims its next put-down short by the push it saw (`ExecParams.release_learning`). Measured in paper "
+            "mode while building it: without that aim Exp 2's re-places ended 3.4-5.4 cm off; applied to the standing "
+            "can as well, it tipped two of Exp 1's re-places, so it is used for the lying can only.")
         return "\n\n".join(lines)
 
 
