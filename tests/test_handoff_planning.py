@@ -341,6 +341,16 @@ def test_hand_to_hand_exchange_pose_is_035_above_the_table(fig4):
     assert approach_left[1] > 0.5
 
 
+def test_exchange_pose_skip_returns_the_next_solution_for_backtracking(fig4):
+    """exchange_pose(skip=k): the (k+1)-th solution in the order of the candidates, None past the last."""
+    arms = _FakeArms(ceiling=10.0)  # every candidate pose is feasible
+    step = conversion.Step("transition", State(RIGHT, 7, 2), State(LEFT, 5, 2))
+    sols = [conversion.exchange_pose(fig4, arms, step, arms.home(), np.random.default_rng(0), skip=k) for k in range(3)]
+    assert [ex.tries for ex in sols] == [1, 2, 3]  # the first, second and third candidate
+    assert not np.allclose(sols[0].T_obj[:3, :3], sols[1].T_obj[:3, :3])
+    assert conversion.exchange_pose(fig4, arms, step, arms.home(), np.random.default_rng(0), skip=10**6) is None
+
+
 # ------------------------------------------------------------------------------- robot (IK, collisions)
 @pytest.fixture(scope="module")
 def vito():

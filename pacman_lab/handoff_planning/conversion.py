@@ -103,6 +103,8 @@ def cartesian_to_semantic(db: Snapshot, T_obj: np.ndarray, object_id: int = 1, t
 # not change (that would take backtracking over the earlier steps). Seed 0 never fails, so it
 # never reaches the wider search.
 WIDER_IK = 1400
+# transitions re-solved with another solution before an arc counts as failed (``semantic_to_cartesian``)
+BACKTRACKS = 6
 @dataclass
 class Step:
     """One command of the simplified plan. ``kind``: ``move`` or ``transition``."""
@@ -323,8 +325,11 @@ def _azimuths(n: int) -> np.ndarray:
 def exchange_pose(db: Snapshot, robot: DualArm, step: Step, q: np.ndarray, rng, fixed_T: np.ndarray | None = None,
                   extra_hands: list[tuple[int, int]] = (), max_tries: int = 12,
                   T_ref: np.ndarray | None = None, carry_from: np.ndarray | None = None,
-                  end_over_end: bool = False) -> Exchange | None:
+                  end_over_end: bool = False, skip: int = 0) -> Exchange | None:
     """Object pose + IK for a transition ``step`` (None if the local IK search fails).
+
+    ``skip``: pass over this many solutions (in the order they would be returned) and return the
+    next one: the conversion's backtracking asks an earlier step for another solution.
 
     ``fixed_T``: the object does not move (initial or target pose, or resting where it was
     put): only the IK of the involved hands is solved. ``extra_hands``: further (ee, grasp)
@@ -414,13 +419,16 @@ def exchange_pose(db: Snapshot, robot: DualArm, step: Step, q: np.ndarray, rng, 
             ex = Exchange(step, T, qq, q_app, k + 1, lines)
             margin = _limit_margin(robot, qq, [ee for ee, _ in hands])
             if margin >= getattr(robot, "limit_margin", 0.0):
-                return ex
+                if skip == 0:
+                    return ex
+                skip -= 1
+                continue
             # a configuration at a joint limit leaves the next straight lines no room (measured,
             # exp2: the right hand picked the can with joint 4 at -2.06 of -2.09 rad, and no
             # carry line to the shared workspace existed): keep looking, keep the best
             if best is None or margin > best[0]:
                 best = (margin, ex)
-    return None if best is None else best[1]
+    return None if best is None or skip > 0 else best[1]
 
 
 def _limit_margin(robot, q, arms) -> float:
@@ -433,18 +441,31 @@ def _limit_margin(robot, q, arms) -> float:
 
 
 def semantic_to_cartesian(db: Snapshot, robot: DualArm, p: Plan, T_start: np.ndarray, T_goal: np.ndarray,
-                          seed: int = 0, end_over_end: bool = False) -> tuple[CartesianPlan | None, tuple[State, State] | None]:
-    """Convert a plan; returns (plan, None) or (None, failing arc) for re-planning."""
+                          seed: int = 0, end_over_end: bool = False,
+                          backtracks: int = BACKTRACKS) -> tuple[CartesianPlan | None, tuple[State, State] | None]:
+    """Convert a plan; returns (plan, None) or (None, failing arc) for re-planning.
+
+    ``backtracks``: when a transition finds no exchange pose, the transition before it takes its
+    next solution (``exchange_pose(skip=...)``) and the conversion goes on from there, at most
+    this many times in all; the failing arc reported is the first one that failed."""
     rng = np.random.default_rng(seed)
     steps = simplify(p.states)
+    skips = [0] * len(steps)
+    saved: dict[int, tuple] = {}
     q = robot.home()
     T_cur = T_start.copy()
     moved = False  # has the object left its last known resting pose?
     carry_from = None  # configuration where the holding hand starts its next carry
     exchanges = []
-    for i, st in enumerate(steps):
+    first_bad = None
+    i = 0
+    while i < len(steps):
+        st = steps[i]
+        saved[i] = (q.copy(), T_cur.copy(), moved, None if carry_from is None else carry_from.copy(), len(exchanges),
+                    rng.bit_generator.state)
         if st.kind == "move":
             moved = True
+            i += 1
             continue
         last_into_goal = st.dst == p.states[-1]
         src_table, dst_table = not robot.movable(st.src.e), not robot.movable(st.dst.e)
@@ -461,9 +482,26 @@ def semantic_to_cartesian(db: Snapshot, robot: DualArm, p: Plan, T_start: np.nda
         if fixed is None and dst_table and nxt is not None and nxt.kind == "transition":
             extra = [(nxt.dst.e, nxt.dst.g)] if robot.movable(nxt.dst.e) else []
         ex = exchange_pose(db, robot, st, q, rng, fixed_T=fixed, extra_hands=extra, T_ref=T_cur,
-                           carry_from=carry_from if robot.movable(st.src.e) else None, end_over_end=end_over_end)
+                           carry_from=carry_from if robot.movable(st.src.e) else None, end_over_end=end_over_end,
+                           skip=skips[i])
         if ex is None:
-            return None, (st.src, st.dst)
+            first_bad = first_bad or (st.src, st.dst)
+            # the IK branch or pose chosen for an earlier transition may be what leaves this one
+            # none (measured, exp2 seed 4: the right put-down in Shared had no straight carry from
+            # the pick's branch): ask the transition before for its next solution
+            j = next((k for k in range(i - 1, -1, -1) if steps[k].kind == "transition"), None)
+            if j is None or backtracks <= 0:
+                return None, first_bad
+            backtracks -= 1
+            skips[j] += 1
+            for k in range(j + 1, len(steps)):
+                skips[k] = 0
+            q, T_cur, moved, carry_from, n_ex, rng_state = saved[j]
+            q, T_cur = q.copy(), T_cur.copy()
+            del exchanges[n_ex:]
+            rng.bit_generator.state = rng_state
+            i = j
+            continue
         exchanges.append(ex)
         q, T_cur, moved = ex.q.copy(), ex.T_obj, False
         carry_from = None
@@ -472,6 +510,7 @@ def semantic_to_cartesian(db: Snapshot, robot: DualArm, p: Plan, T_start: np.nda
             carry_from = lift[-1].copy() if lift is not None else ex.q.copy()
         if robot.movable(st.src.e):  # the giving hand lets go and its arm goes back home
             q[robot.arm_index[st.src.e]] = robot.home()[robot.arm_index[st.src.e]]
+        i += 1
     return CartesianPlan(p, steps, exchanges, T_start, T_goal), None
 
 
