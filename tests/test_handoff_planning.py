@@ -351,6 +351,33 @@ def test_exchange_pose_skip_returns_the_next_solution_for_backtracking(fig4):
     assert conversion.exchange_pose(fig4, arms, step, arms.home(), np.random.default_rng(0), skip=10**6) is None
 
 
+def test_conversion_backtracks_to_the_transition_before(fig4, monkeypatch):
+    """A transition without an exchange pose makes the one before take its next solution."""
+    G = graph.build_graph(fig4)
+    p = planner.plan(G, *FIG7)
+    trans = [i for i, st in enumerate(conversion.simplify(p.states)) if st.kind == "transition"]
+    assert len(trans) >= 2
+    calls = []
+
+    def fake(db, robot, step, q, rng, skip=0, **kw):
+        calls.append((step, skip))
+        first, second = (conversion.simplify(p.states)[i] for i in trans[:2])
+        if step == second and not any(c == (first, 1) for c in calls):
+            return None  # feasible only after the first transition's second solution
+        return conversion.Exchange(step, np.eye(4), q.copy(), {}, skip + 1)  # tries: which solution
+
+    monkeypatch.setattr(conversion, "exchange_pose", fake)
+    T = _resting(fig4, 3, -0.85, 0.35, 0.0)
+    cp, bad = conversion.semantic_to_cartesian(fig4, _FakeArms(), p, T, T)
+    assert bad is None and [ex.tries for ex in cp.exchanges[:2]] == [2, 1]
+    steps = conversion.simplify(p.states)
+    assert [(steps.index(st), sk) for st, sk in calls[:4]] == [(trans[0], 0), (trans[1], 0), (trans[0], 1), (trans[1], 0)]
+    # no backtracking allowed: the first failing arc is reported
+    calls.clear()
+    cp, bad = conversion.semantic_to_cartesian(fig4, _FakeArms(), p, T, T, backtracks=0)
+    assert cp is None and bad == (steps[trans[1]].src, steps[trans[1]].dst)
+
+
 # ------------------------------------------------------------------------------- robot (IK, collisions)
 @pytest.fixture(scope="module")
 def vito():

@@ -102,8 +102,9 @@ class Params:
     quality_weight: float = 2.0  # extra cost (1 - Q) on entering a grasp (beyond the paper)
     monitor_replan: bool = True  # with recoveries 0: still plan (only) from the observed pose after a drop
     # beyond the paper: when a run ends with the object off its target (TOL_POSITION,
-    # TOL_ANGLE_DEG), re-plan from the observed pose (the cheapest cycle through a hand,
-    # ``planner.plan(move_object=True)``) and execute that re-place, up to this many times; 0: off
+    # TOL_ANGLE_DEG) or the monitor stops it at a drop, re-plan from the observed pose (off target
+    # in the target state: the cheapest cycle through a hand, ``planner.plan(move_object=True)``)
+    # and execute that re-place in the same scene, up to this many times; 0: off
     recoveries: int = 2
     record_animation: bool = True
     # Vito's SoftHands: "twin" SR joints (33) or "single" (19, A.1's model), and the finger

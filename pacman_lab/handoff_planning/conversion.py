@@ -95,16 +95,18 @@ def cartesian_to_semantic(db: Snapshot, T_obj: np.ndarray, object_id: int = 1, t
 # ------------------------------------------------------------------------------------------
 # Sec. IV-D
 # ------------------------------------------------------------------------------------------
-# IK seeds added for a second conversion before an arc is removed (``plan_and_convert``).
+# Before an arc is removed (``plan_and_convert``), the conversion backtracks: a transition that
+# finds no exchange pose asks the one before for its next solution, at most BACKTRACKS times in
+# all (``semantic_to_cartesian``); then it runs once more with WIDER_IK more IK seeds per arm.
 # Measured, exp2 (paper database): with the robot's 600 seeds per arm, seeds 3 and 4 lost their
-# only route (the left put-down at the target; the right put-down in Shared). With 1,400 more
-# seed 3 converts; seed 4 does not, with 3,400 or 6,000 more either: its put-down fails on the
-# straight carry from the IK branch of the pick before it, which more seeds for the put-down do
-# not change (that would take backtracking over the earlier steps). Seed 0 never fails, so it
-# never reaches the wider search.
+# only route (the left put-down at the target; the right put-down in Shared). 1,400 more seeds
+# converted seed 3 but not seed 4, nor did 3,400 or 6,000: its put-down failed on the straight
+# carry from the IK branch of the pick before it, and backtracking to another pick converts it.
+# Seed 0 never fails, so neither search changes it.
 WIDER_IK = 1400
-# transitions re-solved with another solution before an arc counts as failed (``semantic_to_cartesian``)
 BACKTRACKS = 6
+
+
 @dataclass
 class Step:
     """One command of the simplified plan. ``kind``: ``move`` or ``transition``."""
