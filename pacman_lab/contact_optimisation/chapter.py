@@ -119,7 +119,8 @@ class Params:
     # coarse solutions change and the fine stages with them (see the record above FINE_STAGE_IPOPT).
     # Also measured on disk_three_ts's fine stage, unscaled: PORD or METIS ordering, the same 1,188
     # iterations in 66-67 s; velocities of the fine guess from its q differences (eq. 8a) instead
-    # of interpolated, the 1,500 cap (85 s). An intermediate level: disk_three 40 -> 100 -> 200
+    # of interpolated, the 1,500 cap (85 s); mu_init 1e-3 or 1e-5 instead of 1e-4, the cap too
+    # (88 / 77 s). An intermediate level: disk_three 40 -> 100 -> 200
     # 974 + 806 iterations (88 s), disk_three_ts 20 -> 60 -> 200 1,471 + 1,197 (73 s). disk_three's
     # fine stage lifted and unscaled: 1,442 iterations, 109 s; from a coarse N = 67 instead of 40:
     # 1,346 iterations, 63 s, to a worse optimum (f 0.76, 0.17 as set).
