@@ -66,7 +66,9 @@ AMPLIFIED = 1e3  # an open loop that grows the start shift (``resim.PERTURBATION
 # stages at rho 1e3 and 1e4 (441 and 1,767 iterations) leave 0.68 and 0.61: a stationary point of
 # the penalised problem, not a solution of 9a-c, so a higher cap would not help. The Scholtes
 # bound (a b <= eps) tightened from it: eps 1 and 0.3 solve (1,408 + 1,784 iterations, f 15.2),
-# eps 0.1 ends Infeasible_Problem_Detected (complementarity residual 0.32 there).
+# eps 0.1 ends Infeasible_Problem_Detected (complementarity residual 0.32 there). With MUMPS
+# unscaled (``UNSCALED_KKT``) and no cap, the fine stage ends Solved_To_Acceptable_Level after
+# 3,247 iterations (266 s, f 31), again not complementary (9a residual 1.4, 9b 0.18).
 FINE_STAGE_IPOPT = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6,
                     "ipopt.slack_bound_push": 1e-6, "ipopt.slack_bound_frac": 1e-6}
 # MUMPS without its own scaling of the KKT matrix; for the tasks of ``Params.unscaled_fine``
