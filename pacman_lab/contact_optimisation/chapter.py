@@ -244,8 +244,8 @@ def _instability_text(tasks: list["TaskResult"]) -> str:
                         for k in bad)
         far = [gain[k] * rs.PERTURBATION for k in bad if np.isfinite(gain[k])]
         gone = [k for k in bad if not np.isfinite(gain[k])]
-        span = f"{min(far):.2g}" + (f"-{max(far):.2g}" if far and f"{min(far):.2g}" != f"{max(far):.2g}" else "") if far else ""
-        how = " and ".join(([f"take it {span} m away from the unshifted replay"] if far else [])
+        ends = sorted({f"{min(far):.2g}", f"{max(far):.2g}"}, key=float) if far else []
+        how = " and ".join(([f"take it {'-'.join(ends)} m away from the unshifted replay"] if far else [])
                            + ([f"make the replay of {', '.join(gone)} diverge"] if gone else []))
         out += (f" The open loop of {', '.join(bad)} is unstable: started with the object moved by {um}, the same "
                 f"controls {how} (the start-shift column), so the "

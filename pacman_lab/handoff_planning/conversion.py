@@ -102,7 +102,8 @@ def cartesian_to_semantic(db: Snapshot, T_obj: np.ndarray, object_id: int = 1, t
 # only route (the left put-down at the target; the right put-down in Shared). 1,400 more seeds
 # converted seed 3 but not seed 4, nor did 3,400 or 6,000: its put-down failed on the straight
 # carry from the IK branch of the pick before it, and backtracking to another pick converts it.
-# Seed 0 never fails, so neither search changes it.
+# With backtracking, every seed 0-4 of both experiments converts without the wider seeds (measured);
+# they stay as the last try before an arc is removed. Seed 0 never fails, so neither search changes it.
 WIDER_IK = 1400
 BACKTRACKS = 6
 

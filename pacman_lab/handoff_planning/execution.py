@@ -534,10 +534,6 @@ class ExecParams:
     # instead of 1.4, 1.4), which it tipped in two others (seeds 3, 4: 10.5 and 14.1 cm, tipped
     # 90 deg; without it 1.7 and 1.9 cm); "off".
     release_learning: str = "lying"
-
-    def __post_init__(self):
-        if self.release_learning not in ("off", "lying", "all"):
-            raise ValueError(f"ExecParams.release_learning must be 'off', 'lying' or 'all', not {self.release_learning!r}")
     settle_time: float = 0.3  # s after each segment
     arm_stiffness: float = 3000.0  # N m / rad (position-controlled LWR)
     arm_damping: float = 150.0
@@ -555,6 +551,10 @@ class ExecParams:
     goal_tol_deg: float = 10.0  # ... and its axis within this angle
     recoveries: int = 0  # re-places (``execute``'s ``recover``) when a script ends with the object off its target
     recovery_plan_time: float = 5.0  # s per RRT-Connect query of the way home after a drop (``homing_segments``)
+
+    def __post_init__(self):
+        if self.release_learning not in ("off", "lying", "all"):
+            raise ValueError(f"ExecParams.release_learning must be 'off', 'lying' or 'all', not {self.release_learning!r}")
 
 
 @dataclass
@@ -592,6 +592,15 @@ def pose_error(T: np.ndarray, T_goal: np.ndarray, axis=(0.0, 0.0, 1.0), end_over
     if end_over_end:
         c = abs(c)
     return float(np.linalg.norm(T[:3, 3] - T_goal[:3, 3])), float(np.arccos(c))
+
+
+LYING = 0.7  # a can whose axis has a horizontal part above this lies (``lying_yaw``, ``release_learning``)
+
+
+def _rz(yaw: float) -> np.ndarray:
+    """Rotation about the vertical by ``yaw`` (rad)."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
 def _to_sapien_pose(T):
@@ -852,8 +861,8 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
         """Turn (rad) about the vertical taking the horizontal axis direction ``a_from`` onto
         ``a_to`` (the can is symmetric end over end: the smaller of the two angles), clipped to
         ``max_deg``; 0 when off (``max_deg`` 0), below ``regrasp_yaw_min_deg`` or when either
-        axis is not lying (horizontal part below 0.7)."""
-        if max_deg <= 0 or np.linalg.norm(a_from) < 0.7 or np.linalg.norm(a_to) < 0.7:
+        axis is not lying (horizontal part below ``LYING``)."""
+        if max_deg <= 0 or np.linalg.norm(a_from) < LYING or np.linalg.norm(a_to) < LYING:
             return 0.0
         yaw = float(np.arctan2(a_from[0] * a_to[1] - a_from[1] * a_to[0], a_from @ a_to))
         yaw = (yaw + np.pi / 2) % np.pi - np.pi / 2
@@ -877,8 +886,7 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
                 break
             T_a, T_b = P_a.copy(), P_b.copy()
             if f > 0.0:  # about the vertical through ``pivot`` (the expected object centre)
-                c, s_ = np.cos(f * yaw), np.sin(f * yaw)
-                Rz = np.array([[c, -s_, 0.0], [s_, c, 0.0], [0.0, 0.0, 1.0]])
+                Rz = _rz(f * yaw)
                 for T in (T_a, T_b):
                     T[:3, :3] = Rz @ T[:3, :3]
                     T[:3, 3] = pivot + Rz @ (T[:3, 3] - pivot)
@@ -997,14 +1005,12 @@ def execute(script: Script, robot: VitoPlanner, params: ExecParams = ExecParams(
                 d[2] = 0.0
                 yaw = lying_yaw(_from_sapien_pose(obj.get_pose())[:2, 2], seg.T_obj_expected[:2, 2],
                                 params.place_correct_yaw_max_deg)  # the can's in-hand yaw off the plan
-                lying = np.linalg.norm(_from_sapien_pose(obj.get_pose())[:2, 2]) > 0.7  # the can's axis horizontal
+                lying = np.linalg.norm(_from_sapien_pose(obj.get_pose())[:2, 2]) > LYING
                 if seg.arm in release_offset and (params.release_learning == "all" or
                                                   (params.release_learning == "lying" and lying)):
                     # this hand has put the can down before: aim short by what that release did
                     # (in the palm frame, turned with the descent: see ``release_learning``)
-                    c, s_ = np.cos(yaw), np.sin(yaw)
-                    R = np.array([[c, -s_, 0.0], [s_, c, 0.0], [0.0, 0.0, 1.0]]) @ robot.kin.frame_pose(
-                        seg.path[-1], robot.palm_frame(seg.arm))[:3, :3]
+                    R = _rz(yaw) @ robot.kin.frame_pose(seg.path[-1], robot.palm_frame(seg.arm))[:3, :3]
                     aim = -(R @ release_offset[seg.arm])
                     aim[2] = 0.0
                     d = d + aim
