@@ -70,7 +70,13 @@ AMPLIFIED = 1e3  # an open loop that grows the start shift (``resim.PERTURBATION
 # unscaled (``UNSCALED_KKT``) and no cap, the fine stage ends Solved_To_Acceptable_Level after
 # 3,247 iterations (266 s, f 31), again not complementary (9a residual 1.4, 9b 0.18).
 FINE_STAGE_IPOPT = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6,
-                    "ipopt.slack_bound_push": 1e-6, "ipopt.slack_bound_frac": 1e-6}
+                    "ipopt.slack_bound_push": 1e-6, "ipopt.slack_bound_frac": 1e-6,
+                    # IPOPT asks MUMPS for 10x its workspace estimate by default, allocated afresh at each
+                    # factorisation: on disk_three's fine stage 7 of 62 s were the kernel's page faults
+                    # (sys time); with 2x, 55 s for the same 1,324 iterations. Not in the coarse stages:
+                    # there it changed the paths (disk_env's fine stage 597 -> 652 iterations, disk_three's
+                    # to the cap), like any change of the KKT solves (see ``Params.condense_midpoints``).
+                    "ipopt.mumps_mem_percent": 100}
 # MUMPS without its own scaling of the KKT matrix; for the tasks of ``Params.unscaled_fine``
 UNSCALED_KKT = {"ipopt.mumps_scaling": 0, "ipopt.mumps_permuting_scaling": 0}
 

@@ -383,8 +383,9 @@ def _ts_problem(name: str, model: TimeSteppingModel, N: int, T: float, mu: float
     differences); ``guess_lam_n`` (c, N): normal-impulse guess. Without them the guess is q_0 with
     the suggested q_O components and small uniform impulses.
 
-    Complementarity (9a-c) is relaxed a la Scholtes: a >= 0, b >= 0, (a/a_s)(b/b_s) <= eps, with eps a
-    homotopy parameter driven to 1e-3; the products are also penalised in the cost (weight rho).
+    Complementarity (9a-c): a >= 0, b >= 0, and the scaled products (a/a_s)(b/b_s) penalised in the
+    cost with the weight rho that ``TS_HOMOTOPY`` raises stage by stage. A Scholtes bound
+    (a/a_s)(b/b_s) <= eps is among the constraints, but ``TS_HOMOTOPY`` leaves it inactive (eps = 1e3).
     """
     c, nq = model.n_contacts, model.nq
     h = T / N
