@@ -69,6 +69,19 @@ AMPLIFIED = 1e3  # an open loop that grows the start shift (``resim.PERTURBATION
 # eps 0.1 ends Infeasible_Problem_Detected (complementarity residual 0.32 there). With MUMPS
 # unscaled (``UNSCALED_KKT``) and no cap, the fine stage ends Solved_To_Acceptable_Level after
 # 3,247 iterations (266 s, f 31), again not complementary (9a residual 1.4, 9b 0.18).
+# Also measured on the fine stage from the same coarse solution, and not kept: the coarse
+# multipliers interpolated to the fine N as IPOPT's warm start (as they are, or times h_f / h_c):
+# disk_three to the cap. The inertia-free curvature test (neg_curv_test_tol 1e-12): 32 instead of
+# 45 ms per iteration, but disk_three to the cap. A first solve that projects the interpolated
+# guess onto the constraints, min |v - v_guess|^2 / 2 + m f(v) (scaled v), then the fine stage
+# from there: disk_three with m = 0, 152 + 224 iterations (18 s) to a worse optimum (f 7.9, 0.17 as
+# set); m = 1e-3: 512 + 1,350 iterations (91 s, f 3.8); m = 0.1: the cap. capsule_gripper with
+# m = 1e-2: 924 + 1,434 iterations (152 s), Solved_To_Acceptable_Level at f 3.0, complementary except at one step (a
+# 4.8 mm hop on P2P3 carried by a floor impulse of 1.5 lambda_ref, 9a residual 0.48), which a
+# further stage at rho = 1e3 keeps (f 23); with m = 0, 1 or 10, or the projection capped at 200
+# iterations: the cap. disk_three from a coarse N of 20 (its homotopy stops at the cap) or 30
+# (33 + 49 s, f 21.5). fatrop (CasADi's structure-exploiting interior point) on a stage-wise copy
+# of the NLP: disk_env's fine stage to the cap at 91 ms per iteration (IPOPT: ~50).
 FINE_STAGE_IPOPT = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6,
                     "ipopt.slack_bound_push": 1e-6, "ipopt.slack_bound_frac": 1e-6,
                     # IPOPT asks MUMPS for 10x its workspace estimate by default, allocated afresh at each
