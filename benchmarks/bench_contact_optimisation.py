@@ -1,7 +1,7 @@
 """Benchmark of chapter 07 (A.7): solve time per task, SX vs MX graphs, linear solvers, growth with N.
 
 Usage:  OMP_NUM_THREADS=1 python benchmarks/bench_contact_optimisation.py [--paper] [--tasks a,b] [--quick] [--only-tasks]
-        [--only-midpoints] [--only-unscaled TASK]
+        [--only-midpoints] [--only-unscaled TASK] [--only-workspace TASK]
 
 * per task, solved as the chapter solves it: IPOPT iterations, status and solve time and the
   problem size n beside the paper's (``--paper``: the paper's N = 180/160/200 warm-started from the
@@ -18,6 +18,8 @@ Usage:  OMP_NUM_THREADS=1 python benchmarks/bench_contact_optimisation.py [--pap
 * ``--only-unscaled``: one task's paper-N stage with MUMPS scaling the KKT matrix and without it
   (``chapter.Params.unscaled_fine``), from the same coarse solution: iterations, time per
   iteration and their ratio.
+* ``--only-workspace``: one task's paper-N stage with IPOPT's default MUMPS workspace (10x its
+  estimate) and with the chapter's (``chapter.Params.fine_mumps_workspace``): iterations and time.
 Results are written to benchmarks/results/contact_optimisation.json (all ratios from one run).
 """
 from __future__ import annotations
@@ -74,18 +76,33 @@ def _midpoints(N: int) -> list[dict]:
     return rows
 
 
-def _unscaled(task: str, params) -> dict:
-    """The task solved as the chapter solves it, its paper-N stage with and without MUMPS's scaling."""
+def _variants(task: str, params, field: str, variants: dict, key: str) -> dict:
+    """The task solved as the chapter solves it, once per value of ``Params.<field>`` in ``variants``
+    (name -> value; the first is the reference): its paper-N stage's iterations and time, and the
+    last variant's time and time per iteration relative to the first."""
     rows = {}
-    for name, tasks in (("scaled", ()), ("unscaled", (task,))):
-        r = _solve_chapter(task, dataclasses.replace(params, unscaled_fine=tasks))
+    for name, value in variants.items():
+        r = _solve_chapter(task, dataclasses.replace(params, **{field: value}))
         r["ms_per_iteration_at_N"] = 1e3 * r["solve_s_at_N"] / max(1, r["iterations_at_N"])
         rows[name] = r
-        print("unscaled" if tasks else "scaled", task, r["status"], r["iterations_at_N"],
-              f"{r['solve_s_at_N']:.1f}s at N", flush=True)
-    rows["time_at_N_ratio"] = rows["unscaled"]["solve_s_at_N"] / rows["scaled"]["solve_s_at_N"]
-    rows["ms_per_iteration_ratio"] = rows["unscaled"]["ms_per_iteration_at_N"] / rows["scaled"]["ms_per_iteration_at_N"]
+        print(key, name, task, r["status"], r["iterations_at_N"], f"{r['solve_s_at_N']:.1f}s at N", flush=True)
+    ref, new = (rows[n] for n in (next(iter(variants)), list(variants)[-1]))
+    rows["time_at_N_ratio"] = new["solve_s_at_N"] / ref["solve_s_at_N"]
+    rows["ms_per_iteration_ratio"] = new["ms_per_iteration_at_N"] / ref["ms_per_iteration_at_N"]
+    rows["same_iterations"] = new["iterations_at_N"] == ref["iterations_at_N"]
     return rows
+
+
+def _unscaled(task: str, params) -> dict:
+    """The paper-N stage with and without MUMPS's scaling (``Params.unscaled_fine``)."""
+    return _variants(task, params, "unscaled_fine", {"scaled": (), "unscaled": (task,)}, "unscaled")
+
+
+def _workspace(task: str, params) -> dict:
+    """The paper-N stage with IPOPT's default MUMPS workspace (10x the estimate) and the chapter's
+    (``Params.fine_mumps_workspace``)."""
+    return _variants(task, params, "fine_mumps_workspace",
+                     {"ipopt_default": 1000, "chapter": params.fine_mumps_workspace}, "workspace")
 
 
 def _solve_chapter(task: str, params) -> dict:
@@ -114,6 +131,8 @@ def main(argv=None):
     ap.add_argument("--only-midpoints", action="store_true", help="only that comparison (merged into the results)")
     ap.add_argument("--only-unscaled", default=None, metavar="TASK",
                     help="only the scaled/unscaled comparison of TASK's paper-N stage (merged into the results)")
+    ap.add_argument("--only-workspace", default=None, metavar="TASK",
+                    help="only TASK's paper-N stage with MUMPS's workspace at IPOPT's default and at the chapter's")
     ap.add_argument("--max-wall", type=float, default=None, help="s per IPOPT call (the capped status is recorded)")
     args = ap.parse_args(argv)
     params = ch.Params.paper() if args.paper else ch.Params.fast()
@@ -128,6 +147,11 @@ def main(argv=None):
 
     if args.only_unscaled:
         out.setdefault("unscaled_fine", {})[args.only_unscaled] = _unscaled(args.only_unscaled, ch.Params.paper())
+        path.write_text(json.dumps(out, indent=1))
+        print(path)
+        return 0
+    if args.only_workspace:
+        out.setdefault("fine_mumps_workspace", {})[args.only_workspace] = _workspace(args.only_workspace, ch.Params.paper())
         path.write_text(json.dumps(out, indent=1))
         print(path)
         return 0

@@ -316,6 +316,34 @@ def test_condense_midpoints_unknown_task_message():
         chapter.solve_task("disk_env", 4, p)
 
 
+def test_fine_mumps_workspace_reaches_the_fine_stage_and_keeps_its_solve():
+    """The coarse-to-fine stage with MUMPS given 100 % over its workspace estimate: the same
+    iterations and optimum as with IPOPT's default (1000 %); with none (0 %) the stage changes."""
+    from dataclasses import replace
+
+    from pacman_lab.contact_optimisation import chapter
+
+    base = replace(chapter.Params.fast(), tasks=("disk_three_ts",), N=(("disk_three_ts", 16),),
+                   coarse_N=(("disk_three_ts", 8),), max_iter=300)
+    out = {}
+    for pct in (1000, 100, 0):
+        *_, sol = chapter.solve_task("disk_three_ts", 16, replace(base, fine_mumps_workspace=pct))
+        assert [s["N"] for s in sol.stats] == [8, 8, 8, 16]  # the coarse homotopy ran whole, then the fine stage
+        out[pct] = ([(s["status"], s["iterations"]) for s in sol.stats], sol.f)
+    assert out[100] == out[1000]
+    assert out[0] != out[1000]
+
+
+def test_fine_mumps_workspace_message():
+    from dataclasses import replace
+
+    from pacman_lab.contact_optimisation import chapter
+
+    p = replace(chapter.Params.fast(), fine_mumps_workspace=-1)
+    with pytest.raises(ValueError, match=r"Params.fine_mumps_workspace must be a percentage >= 0 \(an int\), got -1"):
+        chapter.solve_task("disk_env", 4, p)
+
+
 def test_instability_text_names_unstable_and_diverged_open_loops():
     """A replay that overflowed counts as unstable (infinite growth), not as a missing number."""
     from types import SimpleNamespace

@@ -83,13 +83,7 @@ AMPLIFIED = 1e3  # an open loop that grows the start shift (``resim.PERTURBATION
 # (33 + 49 s, f 21.5). fatrop (CasADi's structure-exploiting interior point) on a stage-wise copy
 # of the NLP: disk_env's fine stage to the cap at 91 ms per iteration (IPOPT: ~50).
 FINE_STAGE_IPOPT = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6,
-                    "ipopt.slack_bound_push": 1e-6, "ipopt.slack_bound_frac": 1e-6,
-                    # IPOPT asks MUMPS for 10x its workspace estimate by default, allocated afresh at each
-                    # factorisation: on disk_three's fine stage 7 of 62 s were the kernel's page faults
-                    # (sys time); with 2x, 55 s for the same 1,324 iterations. Not in the coarse stages:
-                    # there it changed the paths (disk_env's fine stage 597 -> 652 iterations, disk_three's
-                    # to the cap), like any change of the KKT solves (see ``Params.condense_midpoints``).
-                    "ipopt.mumps_mem_percent": 100}
+                    "ipopt.slack_bound_push": 1e-6, "ipopt.slack_bound_frac": 1e-6}
 # MUMPS without its own scaling of the KKT matrix; for the tasks of ``Params.unscaled_fine``
 UNSCALED_KKT = {"ipopt.mumps_scaling": 0, "ipopt.mumps_permuting_scaling": 0}
 
@@ -146,6 +140,14 @@ class Params:
     # fine stage lifted and unscaled: 1,442 iterations, 109 s; from a coarse N = 67 instead of 40:
     # 1,346 iterations, 63 s, to a worse optimum (f 0.76, 0.17 as set).
     unscaled_fine: tuple[str, ...] = ("disk_env", "disk_env_lift", "disk_three_ts")
+    # MUMPS's workspace in the coarse-to-fine stage, % over its own estimate. IPOPT's default, 1000,
+    # is allocated afresh at each factorisation: on disk_three's fine stage 7 of 62 s were the
+    # kernel's page faults (sys time); with 100, 55 s for the same 1,324 iterations (benchmark:
+    # ``--only-workspace``). Too little is not harmless: with 0, MUMPS runs short, IPOPT enlarges
+    # it and refactorises, and disk_three_ts's fine stage at N = 16 ended Restoration_Failed. The
+    # coarse stages keep IPOPT's default: there 100 changed the paths (disk_env's fine stage
+    # 597 -> 652 iterations, disk_three's to the cap).
+    fine_mumps_workspace: int = 100
 
     @classmethod
     def paper(cls) -> "Params":
@@ -213,6 +215,10 @@ def solve_task(task: str, N: int, params: Params, require_success: bool = False)
         unknown = sorted(set(getattr(params, field)) - set(ALL_TASKS))
         if unknown:
             raise ValueError(f"Params.{field} names unknown tasks {unknown}; tasks: {list(ALL_TASKS)}")
+    if isinstance(params.fine_mumps_workspace, bool) or not isinstance(params.fine_mumps_workspace, int) \
+            or params.fine_mumps_workspace < 0:
+        raise ValueError("Params.fine_mumps_workspace must be a percentage >= 0 (an int), "
+                         f"got {params.fine_mumps_workspace!r}")
     Nc = dict(params.coarse_N).get(task, 0)
     kw = dict(graph=params.graph, linear_solver=params.linear_solver, max_iter=params.max_iter, tol=params.tol)
     at_N = dict(kw, condense=task in params.condense_midpoints)  # the solve at the task's N
@@ -225,6 +231,8 @@ def solve_task(task: str, N: int, params: Params, require_success: bool = False)
             # the interpolated guess is close to the optimum: start IPOPT with a small barrier
             # parameter and a tight bound push so that it is not pushed away from it
             fine = {**FINE_STAGE_IPOPT, **(UNSCALED_KKT if task in params.unscaled_fine else {}), **cap}
+            if params.linear_solver == "mumps":
+                fine["ipopt.mumps_mem_percent"] = params.fine_mumps_workspace
             opt = TrajectoryOptimiser(prob, **at_N, extra_opts=fine)
             sol = opt.solve(require_success=require_success, homotopy=prob.homotopy[-1:],
                             guess=interpolate_guess(cprob, csol.W, prob))
@@ -628,6 +636,9 @@ class Results:
                   + (f"; the paper-N stage of {', '.join(t for t in self.params.unscaled_fine if t in self.params.tasks)} "
                      "runs it without its own scaling of the KKT matrix (`Params.unscaled_fine`: the same iterations "
                      "at 2/3 of the cost each, measured)" if self.params.coarse_N and self.params.unscaled_fine else "")
+                  + (f"; the paper-N stage asks it for {self.params.fine_mumps_workspace} % over its workspace estimate "
+                     "(IPOPT's default: 1000 %, allocated afresh at each factorisation; `Params.fine_mumps_workspace`: "
+                     "the same iterations in less time, measured in the benchmark)" if self.params.coarse_N else "")
                   + ".",
                   "- Penalty model: the tangential force is written f_T = mu sigma f_N with |sigma| <= 1 (eq. 3 exact) and "
                   "the funnel (eq. 4-5) carries an elastic slack with an exact L1 penalty; the homotopy opens the funnel "
