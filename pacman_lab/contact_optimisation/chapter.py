@@ -79,7 +79,8 @@ AMPLIFIED = 1e3  # an open loop that grows the start shift (``resim.PERTURBATION
 # m = 1e-2: 924 + 1,434 iterations (152 s), Solved_To_Acceptable_Level at f 3.0, complementary except at one step (a
 # 4.8 mm hop on P2P3 carried by a floor impulse of 1.5 lambda_ref, 9a residual 0.48), which a
 # further stage at rho = 1e3 keeps (f 23); with m = 0, 1 or 10, or the projection capped at 200
-# iterations: the cap. disk_three from a coarse N of 20 (its homotopy stops at the cap) or 30
+# iterations: the cap; the distance on q alone: 1,139 + 1,470 iterations (168 s) to f 26.7, 9a
+# residual 0.59 (on q and v: the cap). disk_three from a coarse N of 20 (its homotopy stops at the cap) or 30
 # (33 + 49 s, f 21.5). fatrop (CasADi's structure-exploiting interior point) on a stage-wise copy
 # of the NLP: disk_env's fine stage to the cap at 91 ms per iteration (IPOPT: ~50).
 FINE_STAGE_IPOPT = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6,
@@ -138,7 +139,8 @@ class Params:
     # (88 / 77 s). An intermediate level: disk_three 40 -> 100 -> 200
     # 974 + 806 iterations (88 s), disk_three_ts 20 -> 60 -> 200 1,471 + 1,197 (73 s). disk_three's
     # fine stage lifted and unscaled: 1,442 iterations, 109 s; from a coarse N = 67 instead of 40:
-    # 1,346 iterations, 63 s, to a worse optimum (f 0.76, 0.17 as set).
+    # 1,346 iterations, 63 s, to a worse optimum (f 0.76, 0.17 as set). disk_three's coarse stages
+    # condensed too: 20 + 54 s to f 5.8; unscaled too: 29 + 43 s to f 1.3 (as set: 24 + 54 s, f 0.17).
     unscaled_fine: tuple[str, ...] = ("disk_env", "disk_env_lift", "disk_three_ts")
     # MUMPS's workspace in the coarse-to-fine stage, % over its own estimate. IPOPT's default, 1000,
     # is allocated afresh at each factorisation: on disk_three's fine stage 7 of 62 s were the
