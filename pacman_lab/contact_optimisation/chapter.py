@@ -141,6 +141,8 @@ class Params:
     # fine stage lifted and unscaled: 1,442 iterations, 109 s; from a coarse N = 67 instead of 40:
     # 1,346 iterations, 63 s, to a worse optimum (f 0.76, 0.17 as set). disk_three's coarse stages
     # condensed too: 20 + 54 s to f 5.8; unscaled too: 29 + 43 s to f 1.3 (as set: 24 + 54 s, f 0.17).
+    # disk_three's fine stage with one of the two MUMPS scalings off: mumps_scaling 0, 1,162
+    # iterations to f 0.32; mumps_permuting_scaling 0, 1,404 to f 0.27; neither faster.
     unscaled_fine: tuple[str, ...] = ("disk_env", "disk_env_lift", "disk_three_ts")
     # MUMPS's workspace in the coarse-to-fine stage, % over its own estimate. IPOPT's default, 1000,
     # is allocated afresh at each factorisation: on disk_three's fine stage 7 of 62 s were the
