@@ -80,7 +80,9 @@ AMPLIFIED = 1e3  # an open loop that grows the start shift (``resim.PERTURBATION
 # 4.8 mm hop on P2P3 carried by a floor impulse of 1.5 lambda_ref, 9a residual 0.48), which a
 # further stage at rho = 1e3 keeps (f 23); with m = 0, 1 or 10, or the projection capped at 200
 # iterations: the cap; the distance on q alone: 1,139 + 1,470 iterations (168 s) to f 26.7, 9a
-# residual 0.59 (on q and v: the cap). disk_three from a coarse N of 20 (its homotopy stops at the cap) or 30
+# residual 0.59 (on q and v: the cap); IPOPT's own restoration kept nearer the guess
+# (resto_proximity_weight 100 or 1e4): the cap at f 170 or 6,818; IPOPT's default bound push
+# (1e-2) with mu_init 0.1 or 0.01: the cap. disk_three from a coarse N of 20 (its homotopy stops at the cap) or 30
 # (33 + 49 s, f 21.5). fatrop (CasADi's structure-exploiting interior point) on a stage-wise copy
 # of the NLP: disk_env's fine stage to the cap at 91 ms per iteration (IPOPT: ~50).
 FINE_STAGE_IPOPT = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6,
