@@ -86,7 +86,8 @@ def _variants(task: str, params, field: str, variants: dict, key: str) -> dict:
         r["ms_per_iteration_at_N"] = 1e3 * r["solve_s_at_N"] / max(1, r["iterations_at_N"])
         rows[name] = r
         print(key, name, task, r["status"], r["iterations_at_N"], f"{r['solve_s_at_N']:.1f}s at N", flush=True)
-    ref, new = (rows[n] for n in (next(iter(variants)), list(variants)[-1]))
+    names = list(variants)
+    ref, new = rows[names[0]], rows[names[-1]]
     rows["time_at_N_ratio"] = new["solve_s_at_N"] / ref["solve_s_at_N"]
     rows["ms_per_iteration_ratio"] = new["ms_per_iteration_at_N"] / ref["ms_per_iteration_at_N"]
     rows["same_iterations"] = new["iterations_at_N"] == ref["iterations_at_N"]

@@ -21,14 +21,10 @@ from .models import PenaltyModel, TimeSteppingModel, funnel_bound, log_normal_fo
 from .transcription import MultiStageProblem
 
 
+# a replay that diverges (reported as such by the chapter) overflows ||F||: inf, not a warning
+@np.errstate(over="ignore", invalid="ignore")
 def _newton(fun, jac, z0, tol=1e-10, max_iter=100):
     """Damped Newton on a square system (backtracking on ||F||); returns (z, ||F||, iterations)."""
-    # a replay that diverges (reported as such by the chapter) overflows ||F||: inf, not a warning
-    with np.errstate(over="ignore", invalid="ignore"):
-        return _newton_steps(fun, jac, z0, tol, max_iter)
-
-
-def _newton_steps(fun, jac, z0, tol, max_iter):
     z = np.array(z0, float)
     r = np.asarray(fun(z)).ravel()
     nr = np.linalg.norm(r)
