@@ -1,7 +1,7 @@
 """Benchmark of chapter 07 (A.7): solve time per task, SX vs MX graphs, linear solvers, growth with N.
 
 Usage:  OMP_NUM_THREADS=1 python benchmarks/bench_contact_optimisation.py [--paper] [--tasks a,b] [--quick] [--only-tasks]
-        [--only-midpoints] [--only-unscaled TASK] [--only-workspace TASK]
+        [--only-midpoints] [--only-unscaled TASK] [--only-workspace TASK] [--only-weight-steps TASK]
 
 * per task, solved as the chapter solves it: IPOPT iterations, status and solve time and the
   problem size n beside the paper's (``--paper``: the paper's N = 180/160/200 warm-started from the
@@ -20,6 +20,8 @@ Usage:  OMP_NUM_THREADS=1 python benchmarks/bench_contact_optimisation.py [--pap
   iteration and their ratio.
 * ``--only-workspace``: one task's paper-N stage with IPOPT's default MUMPS workspace (10x its
   estimate) and with the chapter's (``chapter.Params.fine_mumps_workspace``): iterations and time.
+* ``--only-weight-steps``: one task's paper-N stage as the final homotopy stage only and after the
+  lower exact-penalty weights of ``chapter.Params.fine_weight_steps``: status, iterations and time.
 Results are written to benchmarks/results/contact_optimisation.json (all ratios from one run).
 """
 from __future__ import annotations
@@ -106,6 +108,15 @@ def _workspace(task: str, params) -> dict:
                      {"ipopt_default": 1000, "chapter": params.fine_mumps_workspace}, "workspace")
 
 
+def _weight_steps(task: str, params) -> dict:
+    """The paper-N stage as the final homotopy stage only, and after the chapter's lower
+    exact-penalty weights (``Params.fine_weight_steps``; for a task without any there, one)."""
+    steps = dict(params.fine_weight_steps).get(task, 0) or 1
+    others = tuple((t, n) for t, n in params.fine_weight_steps if t != task)
+    return _variants(task, params, "fine_weight_steps", {"final_only": others, f"{steps}_lower": others + ((task, steps),)},
+                     "weight steps")
+
+
 def _solve_chapter(task: str, params) -> dict:
     """One task exactly as the chapter solves it (paper mode: coarse-to-fine warm start)."""
     N = params.n_of(task)
@@ -134,6 +145,8 @@ def main(argv=None):
                     help="only the scaled/unscaled comparison of TASK's paper-N stage (merged into the results)")
     ap.add_argument("--only-workspace", default=None, metavar="TASK",
                     help="only TASK's paper-N stage with MUMPS's workspace at IPOPT's default and at the chapter's")
+    ap.add_argument("--only-weight-steps", default=None, metavar="TASK",
+                    help="one task's paper-N stage as the final stage only and after lower penalty weights")
     ap.add_argument("--max-wall", type=float, default=None, help="s per IPOPT call (the capped status is recorded)")
     args = ap.parse_args(argv)
     params = ch.Params.paper() if args.paper else ch.Params.fast()
@@ -146,16 +159,14 @@ def main(argv=None):
                 "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())})
     out.pop("mode", None)
 
-    if args.only_unscaled:
-        out.setdefault("unscaled_fine", {})[args.only_unscaled] = _unscaled(args.only_unscaled, ch.Params.paper())
-        path.write_text(json.dumps(out, indent=1))
-        print(path)
-        return 0
-    if args.only_workspace:
-        out.setdefault("fine_mumps_workspace", {})[args.only_workspace] = _workspace(args.only_workspace, ch.Params.paper())
-        path.write_text(json.dumps(out, indent=1))
-        print(path)
-        return 0
+    for section, task, compare in (("unscaled_fine", args.only_unscaled, _unscaled),
+                                   ("fine_mumps_workspace", args.only_workspace, _workspace),
+                                   ("fine_weight_steps", args.only_weight_steps, _weight_steps)):
+        if task:  # one paper-N comparison, merged into the results
+            out.setdefault(section, {})[task] = compare(task, ch.Params.paper())
+            path.write_text(json.dumps(out, indent=1))
+            print(path)
+            return 0
     if args.only_midpoints:
         out.setdefault("midpoints", {})[str(args.midpoints_N)] = _midpoints(args.midpoints_N)
         path.write_text(json.dumps(out, indent=1))

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import os
+import re
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
@@ -324,7 +325,7 @@ def test_fine_mumps_workspace_reaches_the_fine_stage_and_keeps_its_solve():
     from pacman_lab.contact_optimisation import chapter
 
     base = replace(chapter.Params.fast(), tasks=("disk_three_ts",), N=(("disk_three_ts", 16),),
-                   coarse_N=(("disk_three_ts", 8),), max_iter=300)
+                   coarse_N=(("disk_three_ts", 8),), max_iter=300, fine_weight_steps=())
     out = {}
     for pct in (1000, 100, 0):
         *_, sol = chapter.solve_task("disk_three_ts", 16, replace(base, fine_mumps_workspace=pct))
@@ -332,6 +333,41 @@ def test_fine_mumps_workspace_reaches_the_fine_stage_and_keeps_its_solve():
         out[pct] = ([(s["status"], s["iterations"]) for s in sol.stats], sol.f)
     assert out[100] == out[1000]
     assert out[0] != out[1000]
+
+
+def test_fine_weight_steps_solve_lower_weights_first_at_the_fine_N():
+    """The coarse-to-fine stage re-solves rho = 1 and 10 before the final 100 (time stepping), the
+    other parameters at their final values, each warm-started from the last; the result is judged
+    at the final parameters."""
+    from dataclasses import replace
+
+    from pacman_lab.contact_optimisation import chapter
+
+    p = replace(chapter.Params.fast(), tasks=("disk_three_ts",), N=(("disk_three_ts", 12),),
+                coarse_N=(("disk_three_ts", 8),), max_iter=600, fine_weight_steps=(("disk_three_ts", 2),))
+    _, prob, _, sol = chapter.solve_task("disk_three_ts", 12, p)
+    assert sol.success, [s["status"] for s in sol.stats]
+    fine = [s for s in sol.stats if s["N"] == 12]
+    assert [s["p"]["rho"] for s in fine] == [1.0, 10.0, 100.0]
+    final = dict(zip(prob.p_names, map(float, prob.homotopy[-1])))
+    assert all({k: v for k, v in s["p"].items() if k != "rho"} == {k: v for k, v in final.items() if k != "rho"} for s in fine)
+    assert fine[-1]["stage"] == len(prob.homotopy) - 1  # residuals and claims use the final parameters
+    assert [len(chapter.fine_homotopy(prob, n)) for n in (0, 1, 2)] == [1, 2, 3]
+
+
+def test_fine_weight_steps_messages():
+    from dataclasses import replace
+
+    from pacman_lab.contact_optimisation import chapter
+    from pacman_lab.contact_optimisation import tasks as tk
+
+    _, prob = tk.build("disk_three_ts", 4)
+    with pytest.raises(ValueError, match=re.escape("Params.fine_weight_steps for disk_three_ts must be an int in 0..2 "
+                                                   "(its earlier rho values [1.0, 10.0]), got 3")):
+        chapter.fine_homotopy(prob, 3)
+    p = replace(chapter.Params.fast(), fine_weight_steps=(("disk_thre", 1),))
+    with pytest.raises(ValueError, match=r"Params.fine_weight_steps names unknown tasks \['disk_thre'\]"):
+        chapter.solve_task("disk_env", 4, p)
 
 
 def test_fine_mumps_workspace_message():

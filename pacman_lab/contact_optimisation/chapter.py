@@ -108,13 +108,17 @@ class Params:
     resimulate: bool = True
     animation_frames: int = 40
     # coarse-to-fine warm start: solve the whole homotopy at this N first, interpolate the solution
-    # to the task's N and solve only the last homotopy stage there (empty: solve directly)
+    # to the task's N and solve the last homotopy stage there (``fine_weight_steps``: after lower
+    # exact-penalty weights); empty: solve directly
     coarse_N: tuple[tuple[str, int], ...] = ()
     max_wall_time: float | None = None  # s per IPOPT call (None: unlimited); a capped solve reports its status
     workers: int = 2  # processes solving tasks side by side (the tasks are independent)
-    # penalty tasks whose solve at the task's N treats x_bar_k of eq. 6 as (x_k + x_k+1)/2 instead of
-    # a variable with its defining equality (``TrajectoryOptimiser(condense=True)``; a coarse
-    # warm-start solve stays lifted). The same NLP, a smaller KKT system (disk_env at N = 180
+    # penalty tasks whose coarse-to-fine stage (the solve at the task's N from the interpolated coarse
+    # solution) treats x_bar_k of eq. 6 as (x_k + x_k+1)/2 instead of a variable with its defining
+    # equality (``TrajectoryOptimiser(condense=True)``); the coarse homotopy and a direct solve stay
+    # lifted: on a second machine (AMD EPYC, AVX2) the whole homotopy of disk_three at the fast N = 40
+    # condensed stopped at the 1,500 cap; lifted (the paper run's coarse stage) it converges on both
+    # machines. The same NLP, a smaller KKT system (disk_env at N = 180
     # solved directly: the same optimum, f = 32800.3, in 66 instead of 90 s; 65 vs 101 ms per
     # iteration), but IPOPT takes another path (measured, paper N, coarse-to-fine):
     #   disk_three: lifted stops at the 1,500-iteration cap (420 s, eq. 6 residual 0.45), condensed
@@ -154,6 +158,21 @@ class Params:
     # coarse stages keep IPOPT's default: there 100 changed the paths (disk_env's fine stage
     # 597 -> 652 iterations, disk_three's to the cap).
     fine_mumps_workspace: int = 100
+    # per task, how many earlier values of the exact-penalty weight (the last homotopy parameter:
+    # the funnel slack's weight of the penalty model, rho of 9a-c in time stepping) the
+    # coarse-to-fine stage solves before the final one, the model's other parameters at their final
+    # values (``fine_homotopy``); absent or 0: the final stage only. The interpolated guess is
+    # infeasible at the fine N, and a lower weight lets the slack or the complementarity products
+    # absorb that while IPOPT finds the fine solution; the final weight then makes it exact again in
+    # a few iterations. Measured on a second machine (AMD EPYC, AVX2), where with the final stage
+    # only disk_env converged to an optimum that uses the slack (f 3020.8, here 2.70) and disk_env_lift
+    # and disk_three_ts stopped at the cap (disk_env_lift with or without MUMPS's scaling, lifted or
+    # condensed): with one step (1e3 -> 1e5) disk_env 484 + 14 iterations to f 3.04, disk_env_lift
+    # 785 + 7 to f 0.478; disk_three_ts with two (rho 1 -> 10 -> 100) 797 + 1,103 + 218 to f 0.067
+    # (one step: the cap in the rho = 100 stage; an intermediate N = 60: the cap). Not for disk_three
+    # (320 iterations there without, 1,473 + 782 with one step) nor capsule_gripper (rho = 1 at N =
+    # 160 stops at the cap).
+    fine_weight_steps: tuple[tuple[str, int], ...] = (("disk_env", 1), ("disk_env_lift", 1), ("disk_three_ts", 2))
 
     @classmethod
     def paper(cls) -> "Params":
@@ -210,15 +229,35 @@ class TaskResult:
                 "emergent": self.emergent}
 
 
+EXACT_PENALTY_WEIGHTS = ("rho_funnel", "rho")  # the last homotopy parameter of each model (tasks.py)
+
+
+def fine_homotopy(prob, steps: int) -> list[np.ndarray]:
+    """The parameter vectors of the coarse-to-fine stage: the final homotopy stage, preceded by
+    ``steps`` earlier values of its exact-penalty weight (the last parameter: the funnel slack's
+    weight, or rho of 9a-c), with every other parameter at its final value."""
+    if prob.p_names[-1] not in EXACT_PENALTY_WEIGHTS:
+        raise ValueError(f"{prob.name}: the last homotopy parameter is {prob.p_names[-1]!r}, not an exact-penalty "
+                         f"weight {EXACT_PENALTY_WEIGHTS}")
+    final = np.asarray(prob.homotopy[-1], float)
+    earlier = list(dict.fromkeys(float(p[-1]) for p in prob.homotopy[:-1] if float(p[-1]) != final[-1]))
+    if isinstance(steps, bool) or not isinstance(steps, int) or not 0 <= steps <= len(earlier):
+        raise ValueError(f"Params.fine_weight_steps for {prob.name} must be an int in 0..{len(earlier)} (its earlier "
+                         f"{prob.p_names[-1]} values {earlier}), got {steps!r}")
+    return [np.r_[final[:-1], w] for w in earlier[len(earlier) - steps:]] + [final]
+
+
 def solve_task(task: str, N: int, params: Params, require_success: bool = False):
     """Build and solve one task; returns (model, problem, optimiser, solution).
 
     With ``params.coarse_N`` set for the task (and smaller than N), the full homotopy is solved at
-    the coarse N, its solution interpolated to N (``interpolate_guess``) and only the last homotopy
-    stage solved at N; the coarse stages are kept in ``solution.stats`` (marked ``"N"``).
+    the coarse N, its solution interpolated to N (``interpolate_guess``) and the last homotopy
+    stage solved at N, after the earlier exact-penalty weights ``params.fine_weight_steps`` asks for
+    (``fine_homotopy``); the coarse stages are kept in ``solution.stats`` (marked ``"N"``).
     """
-    for field in ("condense_midpoints", "unscaled_fine"):
-        unknown = sorted(set(getattr(params, field)) - set(ALL_TASKS))
+    for field, named in (("condense_midpoints", params.condense_midpoints), ("unscaled_fine", params.unscaled_fine),
+                         ("fine_weight_steps", dict(params.fine_weight_steps))):
+        unknown = sorted(set(named) - set(ALL_TASKS))
         if unknown:
             raise ValueError(f"Params.{field} names unknown tasks {unknown}; tasks: {list(ALL_TASKS)}")
     if isinstance(params.fine_mumps_workspace, bool) or not isinstance(params.fine_mumps_workspace, int) \
@@ -227,7 +266,6 @@ def solve_task(task: str, N: int, params: Params, require_success: bool = False)
                          f"got {params.fine_mumps_workspace!r}")
     Nc = dict(params.coarse_N).get(task, 0)
     kw = dict(graph=params.graph, linear_solver=params.linear_solver, max_iter=params.max_iter, tol=params.tol)
-    at_N = dict(kw, condense=task in params.condense_midpoints)  # the solve at the task's N
     cap = {} if params.max_wall_time is None else {"ipopt.max_wall_time": float(params.max_wall_time)}
     model, prob = tk.build(task, N)
     if 0 < Nc < N:
@@ -239,13 +277,13 @@ def solve_task(task: str, N: int, params: Params, require_success: bool = False)
             fine = {**FINE_STAGE_IPOPT, **(UNSCALED_KKT if task in params.unscaled_fine else {}), **cap}
             if params.linear_solver == "mumps":
                 fine["ipopt.mumps_mem_percent"] = params.fine_mumps_workspace
-            opt = TrajectoryOptimiser(prob, **at_N, extra_opts=fine)
-            sol = opt.solve(require_success=require_success, homotopy=prob.homotopy[-1:],
-                            guess=interpolate_guess(cprob, csol.W, prob))
+            opt = TrajectoryOptimiser(prob, **kw, condense=task in params.condense_midpoints, extra_opts=fine)
+            steps = fine_homotopy(prob, dict(params.fine_weight_steps).get(task, 0))
+            sol = opt.solve(require_success=require_success, homotopy=steps, guess=interpolate_guess(cprob, csol.W, prob))
             sol.stats = [dict(s, N=Nc) for s in csol.stats] + [dict(s, N=N, stage=len(prob.homotopy) - 1) for s in sol.stats]
             sol.success = sol.success and csol.success
             return model, prob, opt, sol
-    opt = TrajectoryOptimiser(prob, **at_N, extra_opts=cap)
+    opt = TrajectoryOptimiser(prob, **kw, extra_opts=cap)
     sol = opt.solve(require_success=require_success)
     for s in sol.stats:
         s["N"] = N
@@ -667,8 +705,8 @@ class Results:
                   "with tiny impulses and let it coast, no finger in contact and no sliding (0.0 cm/s). The guess holds "
                   "the squeeze while the disk turns under the fingers.",
                   "- Paper mode solves each task at the fast-mode N first (whole homotopy), interpolates that solution to the "
-                  "paper's N and solves the last homotopy stage there (`interpolate_guess`); the iterations and times of both "
-                  "levels are summed in the table.",
+                  "paper's N and solves the last homotopy stage there (`interpolate_guess`)" + _weight_steps_text(self.params)
+                  + "; the iterations and times of both levels are summed in the table.",
                   "- Time stepping: 9a-c are kept as a >= 0, b >= 0 and the products a b (scaled) are penalised in the "
                   "cost with a weight rho raised 1 -> 10 -> 100 over the homotopy (a Scholtes bound a b <= eps is in the "
                   "code but left inactive, eps = 1e3); IPOPT runs with the monotone barrier update. The residual "
@@ -676,6 +714,17 @@ class Results:
                   "- Fast mode keeps T and reduces N, so h is 3-7x the paper's: the stiff spring is then less resolved "
                   "and the behaviours may differ from the paper-mode solution."]
         return "\n".join(lines)
+
+
+def _weight_steps_text(params: Params) -> str:
+    """Which tasks' coarse-to-fine stage re-solves lower exact-penalty weights first, as text."""
+    steps = {t: n for t, n in params.fine_weight_steps if n > 0 and t in params.tasks}
+    if not steps or not params.coarse_N:
+        return ""
+    each = ", ".join(f"{t} {n}" for t, n in steps.items())
+    return (f", after as many lower values of its exact-penalty weight (funnel slack or rho) as `Params.fine_weight_steps` "
+            f"asks ({each}): the interpolated guess is infeasible there, and the lower weight lets the slack absorb that "
+            "until the final weight makes the solution exact again")
 
 
 def _paper_n(t: TaskResult):
