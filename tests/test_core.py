@@ -85,6 +85,7 @@ def test_provenance_is_json():
     p = provenance(mode="fast", seed=3, duration_s=1.234)
     json.dumps(p)
     assert p["mode"] == "fast" and p["seed"] == 3 and p["duration_s"] == 1.23
+    assert p["cpu"].count(", ") >= 1 and p["cpu"].rsplit(", ", 1)[1] in ("avx512f", "avx2", "avx", "sse4_2", "none", "unknown")
     assert to_jsonable({"a": np.arange(2), "b": (np.float64(1.5),), "c": float("nan")}) == {"a": [0, 1], "b": [1.5], "c": None}
 
 

@@ -96,6 +96,19 @@ def provenance_libraries() -> dict:
     return libs
 
 
+def cpu_model() -> str:
+    """The CPU's model name and widest vector extension (Linux ``/proc/cpuinfo``): IPOPT's path on
+    the A.7 problems differs between machines whose kernels round differently."""
+    try:
+        text = Path("/proc/cpuinfo").read_text()
+    except OSError:
+        return f"{platform.processor() or 'unknown'}, unknown"
+    name = next((ln.split(":", 1)[1].strip() for ln in text.splitlines() if ln.startswith("model name")), "unknown")
+    flags = set(next((ln.split(":", 1)[1].split() for ln in text.splitlines() if ln.startswith("flags")), []))
+    simd = next((f for f in ("avx512f", "avx2", "avx", "sse4_2") if f in flags), "none")
+    return f"{name}, {simd}"
+
+
 def provenance(mode: str | None = None, seed: int | None = None, duration_s: float | None = None,
                extra: dict | None = None) -> dict:
     """Version, commit, mode, seed, machine, library versions and duration of a run."""
@@ -109,6 +122,7 @@ def provenance(mode: str | None = None, seed: int | None = None, duration_s: flo
         "mode": mode or current_mode(),
         "seed": seed,
         "machine": f"{platform.node()} {platform.machine()} {os.cpu_count()} cores, {platform.system()} {platform.release()}",
+        "cpu": cpu_model(),
         "python": platform.python_version(),
         "libraries": libs,
         "date": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
