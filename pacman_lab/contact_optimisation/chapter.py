@@ -168,11 +168,12 @@ class Params:
     # only disk_env converged to an optimum that uses the slack (f 3020.8, here 2.70) and disk_env_lift
     # and disk_three_ts stopped at the cap (disk_env_lift with or without MUMPS's scaling, lifted or
     # condensed): with one step (1e3 -> 1e5) disk_env 484 + 14 iterations to f 3.04, disk_env_lift
-    # 785 + 7 to f 0.478; disk_three_ts with two (rho 1 -> 10 -> 100) 797 + 1,103 + 218 to f 0.067
-    # (one step: the cap in the rho = 100 stage; an intermediate N = 60: the cap). Not for disk_three
-    # (320 iterations there without, 1,473 + 782 with one step) nor capsule_gripper (rho = 1 at N =
-    # 160 stops at the cap).
-    fine_weight_steps: tuple[tuple[str, int], ...] = (("disk_env", 1), ("disk_env_lift", 1), ("disk_three_ts", 2))
+    # 785 + 7 to f 0.478; disk_three_ts from its then fast N = 20 with two (rho 1 -> 10 -> 100)
+    # 797 + 1,103 + 218 to f 0.067 (one step: the cap in the rho = 100 stage; an intermediate N = 60:
+    # the cap), and from N = 40 (its fast N now) 842 iterations with none, 857 + 470 with one, 1,239
+    # + 83 + 97 with two. Not for disk_three (320 iterations there without, 1,473 + 782 with one step)
+    # nor capsule_gripper (rho = 1 at N = 160 stops at the cap; so does a chain 20 -> 40 -> 80 -> 160).
+    fine_weight_steps: tuple[tuple[str, int], ...] = (("disk_env", 1), ("disk_env_lift", 1))
 
     @classmethod
     def paper(cls) -> "Params":
@@ -186,8 +187,11 @@ class Params:
     @classmethod
     def fast(cls) -> "Params":
         """Same tasks, horizons T and code; fewer intervals N (larger h)."""
+        # disk_three_ts at 40 (not 20): its paper-N stage then starts from a 5x coarser solution, as
+        # disk_three's does; from N = 20 (10x) it needed rho 1 -> 10 -> 100 again at N = 200 on the
+        # second machine (109 s; from 40, the final stage alone: 842 iterations, about 55 s)
         return cls(N=(("disk_env", 40), ("disk_env_lift", 40), ("capsule_gripper", 20), ("disk_three", 40),
-                      ("disk_three_ts", 20)), max_iter=1500, animation_frames=16)
+                      ("disk_three_ts", 40)), max_iter=1500, animation_frames=16)
 
     def n_of(self, task: str) -> int:
         return dict(self.N)[task]
@@ -711,9 +715,16 @@ class Results:
                   "cost with a weight rho raised 1 -> 10 -> 100 over the homotopy (a Scholtes bound a b <= eps is in the "
                   "code but left inactive, eps = 1e3); IPOPT runs with the monotone barrier update. The residual "
                   "min(a, b) is reported, not assumed zero.",
-                  "- Fast mode keeps T and reduces N, so h is 3-7x the paper's: the stiff spring is then less resolved "
-                  "and the behaviours may differ from the paper-mode solution."]
+                  f"- Fast mode keeps T and reduces N, so h is {_fast_h_ratio()} the paper's: the stiff spring is then "
+                  "less resolved and the behaviours may differ from the paper-mode solution."]
         return "\n".join(lines)
+
+
+def _fast_h_ratio() -> str:
+    """How much longer fast mode's time steps are than the paper's, over the tasks ("4.5-8x")."""
+    fast, paper = Params.fast(), Params.paper()
+    r = [paper.n_of(t) / fast.n_of(t) for t in ALL_TASKS]
+    return f"{min(r):.2g}-{max(r):.2g}x"
 
 
 def _weight_steps_text(params: Params) -> str:
