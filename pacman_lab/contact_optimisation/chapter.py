@@ -165,9 +165,9 @@ class Params:
     # infeasible at the fine N, and a lower weight lets the slack or the complementarity products
     # absorb that while IPOPT finds the fine solution; the final weight then makes it exact again in
     # a few iterations. Measured on a second machine (AMD EPYC, AVX2), where with the final stage
-    # only disk_env converged to an optimum that uses the slack (f 3020.8, here 2.70) and disk_env_lift
-    # and disk_three_ts stopped at the cap (disk_env_lift with or without MUMPS's scaling, lifted or
-    # condensed): with one step (1e3 -> 1e5) disk_env 484 + 14 iterations to f 3.04, disk_env_lift
+    # only disk_env converged to an optimum that uses the slack (f 3020.8; 2.70 on the first) and
+    # disk_env_lift and disk_three_ts stopped at the cap (disk_env_lift with or without MUMPS's
+    # scaling, lifted or condensed): with one step (1e3 -> 1e5) disk_env 484 + 14 iterations to f 3.04, disk_env_lift
     # 785 + 7 to f 0.478; disk_three_ts from its then fast N = 20 with two (rho 1 -> 10 -> 100)
     # 797 + 1,103 + 218 to f 0.067 (one step: the cap in the rho = 100 stage; an intermediate N = 60:
     # the cap), and from N = 40 (its fast N now) 842 iterations with none, 857 + 470 with one, 1,239
@@ -189,7 +189,7 @@ class Params:
         """Same tasks, horizons T and code; fewer intervals N (larger h)."""
         # disk_three_ts at 40 (not 20): its paper-N stage then starts from a 5x coarser solution, as
         # disk_three's does; from N = 20 (10x) it needed rho 1 -> 10 -> 100 again at N = 200 on the
-        # second machine (109 s; from 40, the final stage alone: 842 iterations, about 55 s)
+        # second machine (109 s; from 40, the final stage alone: 842 iterations, 58 s, benchmark)
         return cls(N=(("disk_env", 40), ("disk_env_lift", 40), ("capsule_gripper", 20), ("disk_three", 40),
                       ("disk_three_ts", 40)), max_iter=1500, animation_frames=16)
 

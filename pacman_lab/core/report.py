@@ -98,7 +98,7 @@ def provenance_libraries() -> dict:
 
 def cpu_model() -> str:
     """The CPU's model name and widest vector extension (Linux ``/proc/cpuinfo``): IPOPT's path on
-    the A.7 problems differs between machines whose kernels round differently."""
+    the A.7 problems differs between machines whose BLAS and MUMPS kernels round differently."""
     try:
         text = Path("/proc/cpuinfo").read_text()
     except OSError:
