@@ -84,7 +84,12 @@ AMPLIFIED = 1e3  # an open loop that grows the start shift (``resim.PERTURBATION
 # (resto_proximity_weight 100 or 1e4): the cap at f 170 or 6,818; IPOPT's default bound push
 # (1e-2) with mu_init 0.1 or 0.01: the cap. disk_three from a coarse N of 20 (its homotopy stops at the cap) or 30
 # (33 + 49 s, f 21.5). fatrop (CasADi's structure-exploiting interior point) on a stage-wise copy
-# of the NLP: disk_env's fine stage to the cap at 91 ms per iteration (IPOPT: ~50).
+# of the NLP: disk_env's fine stage to the cap at 91 ms per iteration (IPOPT: ~50). On a second
+# machine (AMD EPYC, AVX2) capsule_gripper's fine stage stopped at the cap as well with: the contact
+# modes of the N = 20 solution (open, sticking, sliding either way) imposed by bounds in a first
+# solve (Infeasible_Problem_Detected: that schedule of 250 ms steps is not feasible at 31 ms; with the
+# steps around each mode switch left free, the cap), the contacts the N = 20 solution never comes
+# within 4.5 cm of (P4P5, P5P6, P6P1) held open, and a coarse N of 40 (its homotopy converges).
 FINE_STAGE_IPOPT = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6,
                     "ipopt.slack_bound_push": 1e-6, "ipopt.slack_bound_frac": 1e-6}
 # MUMPS without its own scaling of the KKT matrix; for the tasks of ``Params.unscaled_fine``
