@@ -287,8 +287,8 @@ def solve_task(task: str, N: int, params: Params, require_success: bool = False)
             if params.linear_solver == "mumps":
                 fine["ipopt.mumps_mem_percent"] = params.fine_mumps_workspace
             opt = TrajectoryOptimiser(prob, **kw, condense=task in params.condense_midpoints, extra_opts=fine)
-            steps = fine_homotopy(prob, dict(params.fine_weight_steps).get(task, 0))
-            sol = opt.solve(require_success=require_success, homotopy=steps, guess=interpolate_guess(cprob, csol.W, prob))
+            stages = fine_homotopy(prob, dict(params.fine_weight_steps).get(task, 0))
+            sol = opt.solve(require_success=require_success, homotopy=stages, guess=interpolate_guess(cprob, csol.W, prob))
             sol.stats = [dict(s, N=Nc) for s in csol.stats] + [dict(s, N=N, stage=len(prob.homotopy) - 1) for s in sol.stats]
             sol.success = sol.success and csol.success
             return model, prob, opt, sol

@@ -103,8 +103,11 @@ def cpu_model() -> str:
         text = Path("/proc/cpuinfo").read_text()
     except OSError:
         return f"{platform.processor() or 'unknown'}, unknown"
-    name = next((ln.split(":", 1)[1].strip() for ln in text.splitlines() if ln.startswith("model name")), "unknown")
-    flags = set(next((ln.split(":", 1)[1].split() for ln in text.splitlines() if ln.startswith("flags")), []))
+    first = {}  # the first processor's entries
+    for ln in text.splitlines():
+        key, _, value = ln.partition(":")
+        first.setdefault(key.strip(), value.strip())
+    name, flags = first.get("model name", "unknown"), set(first.get("flags", "").split())
     simd = next((f for f in ("avx512f", "avx2", "avx", "sse4_2") if f in flags), "none")
     return f"{name}, {simd}"
 
