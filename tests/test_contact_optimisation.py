@@ -395,3 +395,56 @@ def test_instability_text_names_unstable_and_diverged_open_loops():
     assert "and make the replay of b diverge (the start-shift column)" in txt and txt.rstrip().endswith("c: the 1 um shift grows less than 1000-fold.")
     assert ", d" not in txt and "d:" not in txt  # no replay, no claim
     assert chapter._growth(np.inf) == "diverged" and chapter._growth(0.0123) == "12.3"
+
+
+def test_consistent_fine_guess_penetrates_nothing_and_keeps_eq_8a_and_the_cones():
+    """``tasks.ts_consistent_guess`` on capsule_gripper's guess interpolated from N = 8 to 24 and
+    lowered by 1 cm into the floor: the consistent poses touch at most, follow eq. 8a
+    (velocities within their bounds), keep every tangential impulse in its cone and gamma at the slip speed (9b, 9c)."""
+    import casadi as ca
+
+    from pacman_lab.contact_optimisation import tasks as tk
+    from pacman_lab.contact_optimisation.transcription import interpolate_guess
+
+    _, coarse = tk.build("capsule_gripper", 8)
+    model, prob = tk.build("capsule_gripper", 24)
+    lay, h, nq = prob.layout, prob.h, model.nq
+    qs, vs = ca.SX.sym("q", nq), ca.SX.sym("v", nq)
+    cs = model.contacts(qs, vs)
+    gap_slip = ca.Function("gs", [qs, vs], [ca.vertcat(*[c[0] for c in cs]), ca.vertcat(*[c[4] for c in cs])])
+
+    def gaps_slips(G):
+        Q, V = G[lay.slice("q")], G[lay.slice("v")]
+        out = [gap_slip(Q[:, k], V[:, k]) for k in range(prob.N)]
+        return np.array([np.array(g).ravel() for g, _ in out]), np.array([np.array(s).ravel() for _, s in out])
+
+    G0 = interpolate_guess(coarse, coarse.guess, prob)
+    G0[lay.slice("q")][1, :-1] -= 0.01  # 1 cm lower (the terminal pose is fixed): into the floor P2P3
+    assert gaps_slips(G0)[0].min() < -5e-3
+    G = tk.ts_consistent_guess(model, prob, G0)
+    gaps, slips = gaps_slips(G)
+    assert gaps.min() > -1e-7
+    Q = np.c_[prob.w_init[lay.slice("q")], G[lay.slice("q")]]
+    V = G[lay.slice("v")]
+    lo, hi = prob.lbw[lay.slice("v")], prob.ubw[lay.slice("v")]
+    inside = (lo < V) & (V < hi)  # eq. 8a, but for velocities clipped to their bounds (or fixed at T)
+    assert inside[:3, :-1].all() and inside.mean() > 0.95
+    np.testing.assert_allclose(np.diff(Q, axis=1)[inside], h * V[inside], atol=1e-12)
+    lam_n, lam_t, gam = G[lay.slice("lam_n")], G[lay.slice("lam_t")], G[lay.slice("gam")]
+    mu = float(prob.homotopy[-1][0])
+    assert np.all(np.abs(lam_t[0::2] - lam_t[1::2]) <= mu * lam_n + 1e-12)  # 9c
+    np.testing.assert_allclose(gam, np.abs(slips.T), atol=1e-12)  # 9b: gamma >= |slip|
+    np.testing.assert_array_equal(G[lay.slice("lam_n")], G0[lay.slice("lam_n")])  # normal impulses as guessed
+
+
+def test_consistent_fine_message():
+    from dataclasses import replace
+
+    from pacman_lab.contact_optimisation import chapter
+
+    p = replace(chapter.Params.fast(), consistent_fine=("disk_env",))
+    with pytest.raises(ValueError, match=re.escape("Params.consistent_fine names penalty-model tasks ['disk_env']; "
+                                                   "it applies to time-stepping tasks")):
+        chapter.solve_task("disk_env", 4, p)
+    with pytest.raises(ValueError, match=re.escape("Params.consistent_fine names unknown tasks ['capsule']")):
+        chapter.solve_task("disk_env", 4, replace(p, consistent_fine=("capsule",)))

@@ -92,6 +92,11 @@ AMPLIFIED = 1e3  # an open loop that grows the start shift (``resim.PERTURBATION
 # within 4.5 cm of (P4P5, P5P6, P6P1) held open, and a coarse N of 40 (its homotopy converges).
 FINE_STAGE_IPOPT = {"ipopt.mu_init": 1e-4, "ipopt.bound_push": 1e-6, "ipopt.bound_frac": 1e-6,
                     "ipopt.slack_bound_push": 1e-6, "ipopt.slack_bound_frac": 1e-6}
+# The coarse-to-fine stage of the tasks of ``Params.consistent_fine``: its guess made consistent
+# (``tasks.ts_consistent_guess``) is feasible but for eq. 8b, yet far from the fine optimum, and
+# IPOPT starts it as it starts a cold solve (a barrier parameter of 0.1, its default bound push)
+FAR_START_IPOPT = {"ipopt.mu_init": 0.1, "ipopt.bound_push": 1e-2, "ipopt.bound_frac": 1e-2,
+                   "ipopt.slack_bound_push": 1e-2, "ipopt.slack_bound_frac": 1e-2}
 # MUMPS without its own scaling of the KKT matrix; for the tasks of ``Params.unscaled_fine``
 UNSCALED_KKT = {"ipopt.mumps_scaling": 0, "ipopt.mumps_permuting_scaling": 0}
 
@@ -179,15 +184,31 @@ class Params:
     # + 83 + 97 with two. Not for disk_three (320 iterations there without, 1,473 + 782 with one step)
     # nor capsule_gripper (rho = 1 at N = 160 stops at the cap; so does a chain 20 -> 40 -> 80 -> 160).
     fine_weight_steps: tuple[tuple[str, int], ...] = (("disk_env", 1), ("disk_env_lift", 1))
+    # time-stepping tasks whose coarse-to-fine stage starts from the interpolated guess made
+    # consistent (``tasks.ts_consistent_guess``: no penetration, eq. 8a, the cones and slip rates of
+    # 9a-c) with ``FAR_START_IPOPT``. Measured on capsule_gripper (AMD EPYC, AVX2; N = 20 -> 160):
+    # from the interpolated guess its fine stage had stopped at the cap in every variant recorded
+    # above; from the consistent guess it converges (Solved_To_Acceptable_Level, 1,427 iterations,
+    # 190 s in the paper run; 9a-c natural residual 1e-4), to another gait than at N = 20: the
+    # capsule is turned on P2P3 against P1P2, not in corner P3 (an earlier version of the guess, its
+    # terminal step not yet kept at the terminal pose: 1,886 iterations to f 1.26). From the consistent
+    # guess and not kept: ``FINE_STAGE_IPOPT`` (restoration at iteration 1, the cap at f 1.6e5),
+    # mu_init 1e-2 or 1e-3 with a bound push of 1e-3 or 1e-4 (f 2.7e3 / 8.1e3 after 1,100 / 1,200
+    # iterations), mu_init 1 (f 312 after 970), the adaptive barrier update (f 1.2e3 after 720);
+    # the bounds gamma >= 0 and lambda_N >= 0 dropped (implied by 9b and 9c), from the interpolated
+    # guess: the cap at f 1.6e5; helper impulses on the object in eq. 8b (L1 cost, weight 1 or
+    # 100 per lambda_ref), the guess then feasible: the cap at f 0.64 (helpers still carrying
+    # 3.3 lambda_ref) or 1.15 (helpers 0.015 lambda_ref), the same P1P2 gait.
+    consistent_fine: tuple[str, ...] = ("capsule_gripper",)
 
     @classmethod
     def paper(cls) -> "Params":
         """The paper's N (and so h = T/N): 180, 160, 200 (Sec. VI-A.1, VI-A.2, VI-B), each
-        warm-started from the fast-mode N by interpolation. At most 1,500 IPOPT iterations per
-        stage, so that a paper run ends: at these N the capsule and three-finger solves had not
-        converged after 1,176 / 716 iterations (240 s, benchmark); a capped solve reports
-        ``Maximum_Iterations_Exceeded`` and the chapter says so."""
-        return cls(coarse_N=cls.fast().N, max_iter=1500)
+        warm-started from the fast-mode N by interpolation. At most 2,500 IPOPT iterations per
+        stage, so that a paper run ends (capsule_gripper's paper-N stage took 1,427, see
+        ``consistent_fine``); a capped solve reports ``Maximum_Iterations_Exceeded`` and the
+        chapter says so."""
+        return cls(coarse_N=cls.fast().N, max_iter=2500)
 
     @classmethod
     def fast(cls) -> "Params":
@@ -265,10 +286,13 @@ def solve_task(task: str, N: int, params: Params, require_success: bool = False)
     (``fine_homotopy``); the coarse stages are kept in ``solution.stats`` (marked ``"N"``).
     """
     for field, named in (("condense_midpoints", params.condense_midpoints), ("unscaled_fine", params.unscaled_fine),
-                         ("fine_weight_steps", dict(params.fine_weight_steps))):
+                         ("fine_weight_steps", dict(params.fine_weight_steps)), ("consistent_fine", params.consistent_fine)):
         unknown = sorted(set(named) - set(ALL_TASKS))
         if unknown:
             raise ValueError(f"Params.{field} names unknown tasks {unknown}; tasks: {list(ALL_TASKS)}")
+    penalty = sorted(t for t in params.consistent_fine if tk.TASKS[t].model != "time-stepping")
+    if penalty:
+        raise ValueError(f"Params.consistent_fine names penalty-model tasks {penalty}; it applies to time-stepping tasks")
     if isinstance(params.fine_mumps_workspace, bool) or not isinstance(params.fine_mumps_workspace, int) \
             or params.fine_mumps_workspace < 0:
         raise ValueError("Params.fine_mumps_workspace must be a percentage >= 0 (an int), "
@@ -282,13 +306,19 @@ def solve_task(task: str, N: int, params: Params, require_success: bool = False)
         csol = TrajectoryOptimiser(cprob, **kw, extra_opts=cap).solve(require_success=require_success)
         if csol.success:
             # the interpolated guess is close to the optimum: start IPOPT with a small barrier
-            # parameter and a tight bound push so that it is not pushed away from it
-            fine = {**FINE_STAGE_IPOPT, **(UNSCALED_KKT if task in params.unscaled_fine else {}), **cap}
+            # parameter and a tight bound push so that it is not pushed away from it (but for the
+            # tasks whose guess is made consistent first: see ``FAR_START_IPOPT``)
+            consistent = task in params.consistent_fine
+            fine = {**(FAR_START_IPOPT if consistent else FINE_STAGE_IPOPT),
+                    **(UNSCALED_KKT if task in params.unscaled_fine else {}), **cap}
             if params.linear_solver == "mumps":
                 fine["ipopt.mumps_mem_percent"] = params.fine_mumps_workspace
             opt = TrajectoryOptimiser(prob, **kw, condense=task in params.condense_midpoints, extra_opts=fine)
             stages = fine_homotopy(prob, dict(params.fine_weight_steps).get(task, 0))
-            sol = opt.solve(require_success=require_success, homotopy=stages, guess=interpolate_guess(cprob, csol.W, prob))
+            guess = interpolate_guess(cprob, csol.W, prob)
+            if consistent:
+                guess = tk.ts_consistent_guess(model, prob, guess)
+            sol = opt.solve(require_success=require_success, homotopy=stages, guess=guess)
             sol.stats = [dict(s, N=Nc) for s in csol.stats] + [dict(s, N=N, stage=len(prob.homotopy) - 1) for s in sol.stats]
             sol.success = sol.success and csol.success
             return model, prob, opt, sol
@@ -708,7 +738,13 @@ class Results:
                   "down on P2P3 without meeting wall P3P4; the guess is the gait of Sec. VI-A.2 on the suggested rotation "
                   "(tipped onto P2P3 against P3P4, pivoted about its end in corner P3, slid back), impulses and timing free. "
                   "With the earlier, wider hexagon and the paper's kind of guess (hand closed on the capsule, rotating with "
-                  "q_O) the optimum turned the capsule on P2P3 alone.",
+                  "q_O) the optimum turned the capsule on P2P3 alone."
+                  + (" At the paper's N the interpolated solution of the fast N cuts into the edges (a capsule pivoting "
+                     "between two coarse steps, interpolated linearly), and from it IPOPT did not converge; the paper-N "
+                     "stage starts from it made consistent (`tasks.ts_consistent_guess`: no penetration, eq. 8a, the "
+                     "cones and slip rates of 9a-c; `Params.consistent_fine`) with IPOPT's cold-start barrier and bound "
+                     "push. Which gait that optimum uses is measured in the claims above: it need not be the fast N's."
+                     if self.params.coarse_N and "capsule_gripper" in self.params.consistent_fine else ""),
                   "- Task (iii'): 'the same problem' as (iii) with time stepping, so it keeps the pairwise two-finger "
                   "contact inequalities (lambda_N^i + lambda_N^j >= eps h); without them the optimum flicked the disk once "
                   "with tiny impulses and let it coast, no finger in contact and no sliding (0.0 cm/s). The guess holds "

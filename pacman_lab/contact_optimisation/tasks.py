@@ -583,3 +583,59 @@ def build(task: str, N: int):
     if N < 2:
         raise ValueError(f"N must be >= 2 intervals, got {N}")
     return BUILDERS[task](N)
+
+
+def ts_consistent_guess(model: TimeSteppingModel, prob: MultiStageProblem, G: np.ndarray) -> np.ndarray:
+    """A time-stepping guess (nw, N) made consistent with eq. 8a and the inequalities of 9a-c.
+
+    ``G`` is a guess for ``prob`` interpolated from a coarser solution (``interpolate_guess``): its
+    object poses, interpolated linearly between coarse steps, cut into the edges (the capsule pivoting
+    in corner P3: up to 2.4 cm at N = 160 from N = 20) and its slip rates and tangential impulses
+    do not match. Here: the hand configuration is re-integrated from the guessed hand velocities by
+    eq. 8a (q_H,k+1 = q_H,k + h v_H,k+1, so the hand accelerations stay those of the coarse
+    solution); each object pose is moved to the nearest one that penetrates nothing (g_N >= 0 of 9a
+    for every contact), within the bounds (the terminal pose stays), and the hand's too where that
+    alone cannot do it; the velocities then follow by eq. 8a;
+    each tangential impulse is clipped into the friction cone (9c) and gamma set to the slip speed
+    (9b). Only eq. 8b is left unbalanced.
+    """
+    lay, N, h = prob.layout, prob.N, prob.h
+    nq = model.nq
+    sq, sv = lay.slice("q"), lay.slice("v")
+    G = np.array(G, float, copy=True)
+    q0 = prob.w_init[sq]
+    vh = G[sv][3:]
+    Q = G[sq].copy()
+    Q[3:] = np.clip(q0[3:, None] + np.cumsum(h * vh, axis=1), prob.lbw[sq][3:], prob.ubw[sq][3:])
+    qs, vs = ca.SX.sym("q", nq), ca.SX.sym("v", nq)
+    cs = model.contacts(qs, vs)
+    gap_slip = ca.Function("gap_slip", [qs, vs], [ca.vertcat(*[x[0] for x in cs]), ca.vertcat(*[x[4] for x in cs])])
+    # nearest penetration-free pose: the object's alone (distances scaled by 1 cm and 0.1 rad), or
+    # where none exists with the hand where it is (the terminal pose is fixed), with the hand's too
+    x, target = ca.SX.sym("x", nq), ca.SX.sym("target", nq)
+    wx = np.r_[100.0, 100.0, 10.0, np.full(nq - 3, 1000.0)]  # the hand moves 10x less readily
+    project = ca.nlpsol("project", "ipopt", {"x": x, "p": target, "f": ca.sumsqr(ca.DM(wx) * (x - target)),
+                                             "g": gap_slip(x, ca.DM.zeros(nq))[0]},
+                        {"ipopt.print_level": 0, "print_time": False})
+    for k in range(N):
+        lo, hi = prob.lbw[sq][:, k], prob.ubw[sq][:, k]
+        for free in (3, nq):  # pose entries free to move
+            lb, ub = np.r_[lo[:free], Q[free:, k]], np.r_[hi[:free], Q[free:, k]]
+            r = project(x0=np.clip(Q[:, k], lb, ub), p=Q[:, k], lbx=lb, ubx=ub, lbg=0.0, ubg=np.inf)
+            if project.stats()["success"]:
+                break
+        else:
+            raise RuntimeError(f"{prob.name}: no penetration-free configuration near the guess at step {k + 1} "
+                               f"({project.stats()['return_status']})")
+        Q[:, k] = np.array(r["x"]).ravel()
+    V = np.clip(np.diff(np.c_[q0, Q], axis=1) / h, prob.lbw[sv], prob.ubw[sv])
+    lam_n, lam_t, gam = G[lay.slice("lam_n")], G[lay.slice("lam_t")], G[lay.slice("gam")]
+    mu = float(prob.homotopy[-1][0])
+    for k in range(N):
+        slip = np.array(gap_slip(Q[:, k], V[:, k])[1]).ravel()
+        f = np.clip(lam_t[0::2, k] - lam_t[1::2, k], -mu * lam_n[:, k], mu * lam_n[:, k])
+        lam_t[0::2, k], lam_t[1::2, k] = np.maximum(f, 0.0), np.maximum(-f, 0.0)
+        gam[:, k] = np.abs(slip)
+    G[sq], G[sv] = Q, V
+    G[lay.slice("lam_t")], G[lay.slice("gam")] = lam_t, gam
+    return np.clip(G, prob.lbw, prob.ubw)
