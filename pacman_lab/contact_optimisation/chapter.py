@@ -198,7 +198,10 @@ class Params:
     # the bounds gamma >= 0 and lambda_N >= 0 dropped (implied by 9b and 9c), from the interpolated
     # guess: the cap at f 1.6e5; helper impulses on the object in eq. 8b (L1 cost, weight 1 or
     # 100 per lambda_ref), the guess then feasible: the cap at f 0.64 (helpers still carrying
-    # 3.3 lambda_ref) or 1.15 (helpers 0.015 lambda_ref), the same P1P2 gait.
+    # 3.3 lambda_ref) or 1.15 (helpers 0.015 lambda_ref), the same P1P2 gait. With the guess as
+    # kept: a bound push of 1e-6 (mu_init 0.1) Solve_Succeeded in 1,664 iterations to f 1.18, the
+    # same gait; mu_linear_decrease_factor 0.1, 1,526 to f 1.37; MUMPS unscaled (``UNSCALED_KKT``)
+    # Infeasible_Problem_Detected after 2,427.
     consistent_fine: tuple[str, ...] = ("capsule_gripper",)
 
     @classmethod
