@@ -72,6 +72,7 @@ def test_paper_values_carry_references():
 
 def test_tables():
     assert fmt((1, 57)) == "1-57" and fmt(0.5) == "0.5" and fmt(None) == "–" and fmt(float("nan")) == "n/a"
+    assert fmt(float("inf")) == "∞" and fmt(-float("inf")) == "-∞"
     t = markdown_table(["a", "b"], [(1, "x|y")])
     assert t.splitlines()[2] == "| 1 | x\\|y |"
     with pytest.raises(ValueError, match="table row has 1 cells, the header has 2"):

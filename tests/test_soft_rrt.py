@@ -187,3 +187,21 @@ def test_ompl_rrtstar_path_respects_epsilon(ends, solver):
     assert r.max_path_C <= P.epsilon
     with pytest.raises(ValueError, match="unknown OMPL variant 'x'"):
         run_ompl(P, *ends, cfg, seed=1, variant="x", solver=solver)
+
+
+def test_comparisons_when_projection_never_solves_in_the_median_run():
+    """A CPU budget too small for projection RRT* in most seeds: the time ratio is infinite and the
+    side-by-side table says so in words instead of failing to format it."""
+    from pacman_lab.core.tables import comparison_table
+    from pacman_lab.soft_rrt.chapter import Results
+
+    recs = ([{"planner": "soft-RRT*", "first_solution_time": 0.5, "path_cost": 2.0}] * 3
+            + [{"planner": "projection RRT*", "first_solution_time": None, "path_cost": None}] * 2
+            + [{"planner": "projection RRT*", "first_solution_time": 1.0, "path_cost": 2.5}])
+    r = Results(params={"n_seeds": 3, "budget": 1.0}, problem={"epsilon": 0.1}, rho=[], main={}, tree_edge_max_C=[],
+                path={"C": [0.05], "clearance": [0.01]}, fine_max_C=0.06, free_run={"crosses_obstacle": True},
+                comparison=recs, execution={}, timings={})
+    assert r.summary()["projection RRT*"]["t_ratio_to_soft"] == float("inf")
+    row = [c for c in r.comparisons() if c.quantity.startswith("time to first solution, projection")][0]
+    assert row.ours == "projection: no solution in the median run"
+    assert "projection: no solution in the median run" in comparison_table(r.comparisons())

@@ -18,6 +18,8 @@ def fmt(value: Any, digits: int = 3) -> str:
     if isinstance(value, float):
         if math.isnan(value):
             return "n/a"
+        if math.isinf(value):  # e.g. a time ratio where the median run found no solution
+            return "∞" if value > 0 else "-∞"
         if value == int(value) and abs(value) < 1e6:
             return str(int(value))
         return f"{value:.{digits}g}"

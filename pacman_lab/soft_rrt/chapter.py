@@ -161,7 +161,9 @@ class Results:
         if soft and proj:
             out.append(Comparison(
                 "time to first solution, projection / relaxed (median)", A5["claims"]["relaxing_beats_projecting"],
-                round(proj["t_ratio_to_soft"], 3), note=f"cost ratio {proj['cost_ratio_to_soft']:.3f}; "
+                round(proj["t_ratio_to_soft"], 3) if np.isfinite(proj["t_ratio_to_soft"])
+                else "projection: no solution in the median run",
+                note=f"cost ratio {proj['cost_ratio_to_soft']:.3f}; "
                 f"{self.params['n_seeds']} seeds, {self.params['budget']} s CPU each"))
         return out
 
