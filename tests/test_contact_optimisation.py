@@ -448,3 +448,17 @@ def test_consistent_fine_message():
         chapter.solve_task("disk_env", 4, p)
     with pytest.raises(ValueError, match=re.escape("Params.consistent_fine names unknown tasks ['capsule']")):
         chapter.solve_task("disk_env", 4, replace(p, consistent_fine=("capsule",)))
+
+
+def test_consistent_fine_guess_names_the_step_it_cannot_clear():
+    """A terminal pose fixed inside the floor: no configuration there penetrates nothing, and the
+    error names the problem and the step."""
+    from pacman_lab.contact_optimisation import tasks as tk
+
+    model, prob = tk.build("capsule_gripper", 6)
+    sq = prob.layout.slice("q")
+    y = sq.start + 1
+    prob.lbw[y, -1] = prob.ubw[y, -1] = 0.03  # capsule centre 3 cm up: 3 cm into P2P3 standing
+    with pytest.raises(RuntimeError, match=re.escape("capsule_gripper: no penetration-free configuration near the "
+                                                     "guess at step 6 (Infeasible_Problem_Detected)")):
+        tk.ts_consistent_guess(model, prob, prob.guess)
