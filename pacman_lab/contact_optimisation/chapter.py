@@ -207,11 +207,13 @@ class Params:
     @classmethod
     def paper(cls) -> "Params":
         """The paper's N (and so h = T/N): 180, 160, 200 (Sec. VI-A.1, VI-A.2, VI-B), each
-        warm-started from the fast-mode N by interpolation. At most 2,500 IPOPT iterations per
-        stage, so that a paper run ends (capsule_gripper's paper-N stage took 1,427, see
-        ``consistent_fine``); a capped solve reports ``Maximum_Iterations_Exceeded`` and the
-        chapter says so."""
-        return cls(coarse_N=cls.fast().N, max_iter=2500)
+        warm-started by interpolation from the fast-mode N, capsule_gripper from N = 40 (twice its
+        fast N; 4x coarser, as the others are 4.5-5x). From N = 20 its paper-N stage converged in
+        1,427 iterations to another gait (corner P2, not the wall P3P4 and corner P3 the paper
+        describes); from N = 40 in 2,084 to one that uses P3P4 and corner P3, at a lower cost (f 1.06
+        against 1.26; ``consistent_fine``). At most 2,500 IPOPT iterations per stage, so that a
+        paper run ends; a capped solve reports ``Maximum_Iterations_Exceeded`` and the chapter says so."""
+        return cls(coarse_N=tuple({**dict(cls.fast().N), "capsule_gripper": 40}.items()), max_iter=2500)
 
     @classmethod
     def fast(cls) -> "Params":
@@ -752,7 +754,9 @@ class Results:
                   "contact inequalities (lambda_N^i + lambda_N^j >= eps h); without them the optimum flicked the disk once "
                   "with tiny impulses and let it coast, no finger in contact and no sliding (0.0 cm/s). The guess holds "
                   "the squeeze while the disk turns under the fingers.",
-                  "- Paper mode solves each task at the fast-mode N first (whole homotopy), interpolates that solution to the "
+                  "- Paper mode solves each task at a coarser N first (whole homotopy; "
+                  + ", ".join(f"{t} {n}" for t, n in (self.params.coarse_N or Params.paper().coarse_N))
+                  + ": the fast-mode N, but capsule_gripper's, see `Params.paper`), interpolates that solution to the "
                   "paper's N and solves the last homotopy stage there (`interpolate_guess`)" + _weight_steps_text(self.params)
                   + "; the iterations and times of both levels are summed in the table.",
                   "- Time stepping: 9a-c are kept as a >= 0, b >= 0 and the products a b (scaled) are penalised in the "
