@@ -25,10 +25,10 @@ IPOPT through CasADi.
   time-stepping variant), each re-simulated forward and measured.
 
 Run time: fast mode (N = 20-40 per task, same T) about 2-3 minutes of CPU on 2 cores (longer in
-wall time on a loaded machine); paper mode (N = 180, 160, 200, each warm-started from the fast-mode
-solution, at most 2,500 IPOPT iterations per stage, tasks in 2 workers) about 8 minutes (1-2 min
-per task on a quiet machine, capsule_gripper 3.5 min; see `benchmarks/bench_contact_optimisation.py`
-and its results).
+wall time on a loaded machine); paper mode (N = 180, 160, 200, each warm-started from a coarser
+solution: the fast-mode N, capsule_gripper N = 40; at most 2,500 IPOPT iterations per stage, tasks
+in 2 workers) about 10 minutes (1-2 min per task on a quiet machine, capsule_gripper 5-6 min; see
+`benchmarks/bench_contact_optimisation.py` and its results).
 """),
     code("""
 from IPython.display import HTML, Markdown, display

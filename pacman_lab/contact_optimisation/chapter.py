@@ -191,7 +191,9 @@ class Params:
     # above; from the consistent guess it converges (Solved_To_Acceptable_Level, 1,427 iterations,
     # 190 s in the paper run; 9a-c natural residual 1e-4), to another gait than at N = 20: the
     # capsule is turned on P2P3 against P1P2, not in corner P3 (an earlier version of the guess, its
-    # terminal step not yet kept at the terminal pose: 1,886 iterations to f 1.26). From the consistent
+    # terminal step not yet kept at the terminal pose: 1,886 iterations to f 1.26). From the N = 40
+    # solution (``Params.paper``): Solve_Succeeded, 2,084 iterations, 300 s in the paper run, f 1.06,
+    # with wall P3P4 (12 steps) and corner P3 (0.38 s). From the consistent
     # guess and not kept: ``FINE_STAGE_IPOPT`` (restoration at iteration 1, the cap at f 1.6e5),
     # mu_init 1e-2 or 1e-3 with a bound push of 1e-3 or 1e-4 (f 2.7e3 / 8.1e3 after 1,100 / 1,200
     # iterations), mu_init 1 (f 312 after 970), the adaptive barrier update (f 1.2e3 after 720);
@@ -744,11 +746,12 @@ class Results:
                   "(tipped onto P2P3 against P3P4, pivoted about its end in corner P3, slid back), impulses and timing free. "
                   "With the earlier, wider hexagon and the paper's kind of guess (hand closed on the capsule, rotating with "
                   "q_O) the optimum turned the capsule on P2P3 alone."
-                  + (" At the paper's N the interpolated solution of the fast N cuts into the edges (a capsule pivoting "
+                  + (" At the paper's N the interpolated coarser solution cuts into the edges (a capsule pivoting "
                      "between two coarse steps, interpolated linearly), and from it IPOPT did not converge; the paper-N "
                      "stage starts from it made consistent (`tasks.ts_consistent_guess`: no penetration, eq. 8a, the "
                      "cones and slip rates of 9a-c; `Params.consistent_fine`) with IPOPT's cold-start barrier and bound "
-                     "push. Which gait that optimum uses is measured in the claims above: it need not be the fast N's."
+                     "push. Which gait that optimum uses is measured in the claims above: it need not be the coarse "
+                     "one's (from N = 20 it went through corner P2, not P3, `Params.paper`)."
                      if self.params.coarse_N and "capsule_gripper" in self.params.consistent_fine else ""),
                   "- Task (iii'): 'the same problem' as (iii) with time stepping, so it keeps the pairwise two-finger "
                   "contact inequalities (lambda_N^i + lambda_N^j >= eps h); without them the optimum flicked the disk once "
