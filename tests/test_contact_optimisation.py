@@ -215,15 +215,12 @@ def test_capsule_gait_measurement_on_synthetic_impulses():
 def test_capsule_guess_lays_on_floor_against_wall_then_pivots_in_corner():
     """Task (ii) guess: on the suggested q_O, flat on P2P3 touching P3P4, then pivoting about the end
     in corner P3 (gaps to both edges ~0), back at the start at T."""
-    import casadi as ca
-
     model, prob = tasks.build("capsule_gripper", 40)
     Q = prob.guess[prob.layout.slice("q")]
     assert np.allclose(Q[2], prob.ref[2])
-    qs, vs = ca.SX.sym("q", model.nq), ca.SX.sym("v", model.nq)
-    gap = ca.Function("g", [qs, vs], [ca.vertcat(*[x[0] for x in model.contacts(qs, vs)])])
+    gap_slip = tasks.gap_slip_function(model)
     names = model.contact_names()
-    G = np.array([np.array(gap(Q[:, k], np.zeros(model.nq))).ravel() for k in range(40)]).T
+    G = np.array([np.array(gap_slip(Q[:, k], np.zeros(model.nq))[0]).ravel() for k in range(40)]).T
     pivot = (Q[2] < 0) & (prob.ref[2] > -1.4)  # pivoting, before the slide back
     assert pivot.sum() > 5
     assert np.abs(G[names.index("P2P3"), pivot]).max() < 2e-3
@@ -401,17 +398,13 @@ def test_consistent_fine_guess_penetrates_nothing_and_keeps_eq_8a_and_the_cones(
     """``tasks.ts_consistent_guess`` on capsule_gripper's guess interpolated from N = 8 to 24 and
     lowered by 1 cm into the floor: the consistent poses touch at most, follow eq. 8a
     (velocities within their bounds), keep every tangential impulse in its cone and gamma at the slip speed (9b, 9c)."""
-    import casadi as ca
-
     from pacman_lab.contact_optimisation import tasks as tk
     from pacman_lab.contact_optimisation.transcription import interpolate_guess
 
     _, coarse = tk.build("capsule_gripper", 8)
     model, prob = tk.build("capsule_gripper", 24)
-    lay, h, nq = prob.layout, prob.h, model.nq
-    qs, vs = ca.SX.sym("q", nq), ca.SX.sym("v", nq)
-    cs = model.contacts(qs, vs)
-    gap_slip = ca.Function("gs", [qs, vs], [ca.vertcat(*[c[0] for c in cs]), ca.vertcat(*[c[4] for c in cs])])
+    lay, h = prob.layout, prob.h
+    gap_slip = tk.gap_slip_function(model)
 
     def gaps_slips(G):
         Q, V = G[lay.slice("q")], G[lay.slice("v")]

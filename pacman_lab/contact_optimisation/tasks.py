@@ -585,6 +585,13 @@ def build(task: str, N: int):
     return BUILDERS[task](N)
 
 
+def gap_slip_function(model: TimeSteppingModel) -> ca.Function:
+    """(q, v) -> (g_N, slip): every contact's normal gap (9a) and tangential slip rate (9b)."""
+    qs, vs = ca.SX.sym("q", model.nq), ca.SX.sym("v", model.nq)
+    cs = model.contacts(qs, vs)
+    return ca.Function("gap_slip", [qs, vs], [ca.vertcat(*[x[0] for x in cs]), ca.vertcat(*[x[4] for x in cs])])
+
+
 def ts_consistent_guess(model: TimeSteppingModel, prob: MultiStageProblem, G: np.ndarray) -> np.ndarray:
     """A time-stepping guess (nw, N) made consistent with eq. 8a and the inequalities of 9a-c.
 
@@ -607,9 +614,7 @@ def ts_consistent_guess(model: TimeSteppingModel, prob: MultiStageProblem, G: np
     vh = G[sv][3:]
     Q = G[sq].copy()
     Q[3:] = np.clip(q0[3:, None] + np.cumsum(h * vh, axis=1), prob.lbw[sq][3:], prob.ubw[sq][3:])
-    qs, vs = ca.SX.sym("q", nq), ca.SX.sym("v", nq)
-    cs = model.contacts(qs, vs)
-    gap_slip = ca.Function("gap_slip", [qs, vs], [ca.vertcat(*[x[0] for x in cs]), ca.vertcat(*[x[4] for x in cs])])
+    gap_slip = gap_slip_function(model)
     # nearest penetration-free pose: the object's alone (distances scaled by 1 cm and 0.1 rad), or
     # where none exists with the hand where it is (the terminal pose is fixed), with the hand's too
     x, target = ca.SX.sym("x", nq), ca.SX.sym("target", nq)
