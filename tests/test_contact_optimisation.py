@@ -14,7 +14,7 @@ from pacman_lab.contact_optimisation import SolveFailed, tasks
 from pacman_lab.contact_optimisation import resim as rs
 from pacman_lab.contact_optimisation.models import (Capsule, Disk, Edge, PenaltyParams, funnel_bound,
                                                     normal_force)
-from pacman_lab.contact_optimisation.transcription import TrajectoryOptimiser, jacobian_check
+from pacman_lab.contact_optimisation.transcription import TrajectoryOptimiser, jacobian_check, stage_function
 from pacman_lab.core.paper_values import A7
 
 
@@ -229,13 +229,32 @@ def test_capsule_guess_lays_on_floor_against_wall_then_pivots_in_corner():
     assert np.allclose(Q[:3, -1], tasks.GEOMETRY["capsule_gripper"]["object_final"])
 
 
+def test_scholtes_rows_only_with_a_finite_eps(monkeypatch):
+    """9a-c's Scholtes bound (a/a_s)(b/b_s) <= eps: left out of the NLP with eps = inf (as set), one
+    row per complementarity pair when a stage of ``TS_HOMOTOPY`` has a finite eps."""
+    _, prob = tasks.build("capsule_gripper", 4)
+    monkeypatch.setattr(tasks, "TS_HOMOTOPY", [(1.0, 1.0), (0.1, 10.0)])
+    model, relaxed = tasks.build("capsule_gripper", 4)
+    npair = 4 * model.n_contacts
+    assert relaxed.ng == prob.ng + npair
+    extra = slice(model.nq + 3 + npair, model.nq + 3 + 2 * npair)  # after eq. 8 and the b >= 0 rows
+    assert np.all(np.isinf(relaxed.lbg[extra])) and np.all(relaxed.ubg[extra] == 0)
+    F = stage_function(relaxed)
+    wp, w = relaxed.w_init / relaxed.w_scale, relaxed.guess[:, 0] / relaxed.w_scale
+    g1, g2 = (np.array(F(wp, w, relaxed.ref[:, 0], p)[0]).ravel() for p in relaxed.homotopy)
+    assert np.allclose(g1[extra] - g2[extra], -0.9)  # the products minus eps: eps 1 -> 0.1
+    assert np.array_equal(np.delete(g1, np.r_[extra]), np.delete(g2, np.r_[extra]))
+
+
 def test_three_finger_time_stepping_keeps_pairwise_contact_rows():
     """Task (iii'): the pairwise two-finger inequalities (Sec. IV-A) are rows of the NLP, in impulse form,
     and the guess (squeeze held, disk turning under the fingers) satisfies them."""
     model, prob = tasks.build("disk_three_ts", 10)
     G = tasks.GEOMETRY["disk_three"]
     nq, c = model.nq, model.n_contacts
-    n_rows = nq + 3 + 8 * c + model.hand.nq + 0 + 3
+    # eq. 8, the b >= 0 rows of 9a-c (4 per contact; no Scholtes rows: eps = inf), the hand's
+    # accelerations, no tip-edge gaps (no edges), the three pairs
+    n_rows = nq + 3 + 4 * c + model.hand.nq + 0 + 3
     assert prob.lbg.size == n_rows and np.all(prob.lbg[-3:] == 0) and np.all(np.isinf(prob.ubg[-3:]))
     lam = prob.guess[prob.layout.slice("lam_n")]
     h = prob.h
@@ -276,6 +295,24 @@ def test_capped_paper_solve_is_reported_not_required():
     inv_paper, reported = split_checks(r.checks("paper"))
     assert not any(k.startswith("disk_env:") for k in inv_paper)
     assert reported["measured: (not converged) disk_env: IPOPT converged (Maximum_Iterations_Exceeded)"] is False
+
+
+def test_failed_coarse_homotopy_is_recorded_and_named():
+    """A coarse homotopy that fails: the task is solved at N directly, the failed coarse stage stays
+    in the record (its iterations counted) and the discussion names it."""
+    from dataclasses import replace
+
+    from pacman_lab.contact_optimisation import Params, chapter, run
+
+    p = replace(Params.fast(), tasks=("disk_env",), N=(("disk_env", 10),), coarse_N=(("disk_env", 5),),
+                resimulate=False, max_iter=3, workers=1)
+    t = run(p, out=None, progress=False).tasks[0]
+    coarse = [s for s in t.stats if s.get("coarse_failed")]
+    assert [(s["N"], s["status"]) for s in coarse] == [(5, "Maximum_Iterations_Exceeded")]
+    assert t.stats[-1]["N"] == 10 and "coarse_failed" not in t.stats[-1]
+    assert t.iterations == sum(s["iterations"] for s in t.stats) == 3 + t.stats[-1]["iterations"]
+    assert ("(the coarse homotopy at N = 5 ended Maximum_Iterations_Exceeded in stage 0, so N = 10 was solved "
+            "directly from the task's guess; both counted)") in chapter._fallback_text(t)
 
 
 def test_condensed_midpoints_are_the_same_nlp():
@@ -321,12 +358,12 @@ def test_fine_mumps_workspace_reaches_the_fine_stage_and_keeps_its_solve():
 
     from pacman_lab.contact_optimisation import chapter
 
-    base = replace(chapter.Params.fast(), tasks=("disk_three_ts",), N=(("disk_three_ts", 16),),
-                   coarse_N=(("disk_three_ts", 8),), max_iter=300, fine_weight_steps=())
+    base = replace(chapter.Params.fast(), tasks=("disk_three_ts",), N=(("disk_three_ts", 20),),
+                   coarse_N=(("disk_three_ts", 10),), max_iter=300, fine_weight_steps=())
     out = {}
     for pct in (1000, 100, 0):
-        *_, sol = chapter.solve_task("disk_three_ts", 16, replace(base, fine_mumps_workspace=pct))
-        assert [s["N"] for s in sol.stats] == [8, 8, 8, 16]  # the coarse homotopy ran whole, then the fine stage
+        *_, sol = chapter.solve_task("disk_three_ts", 20, replace(base, fine_mumps_workspace=pct))
+        assert [s["N"] for s in sol.stats] == [10, 10, 10, 20]  # the coarse homotopy ran whole, then the fine stage
         out[pct] = ([(s["status"], s["iterations"]) for s in sol.stats], sol.f)
     assert out[100] == out[1000]
     assert out[0] != out[1000]

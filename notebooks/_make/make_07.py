@@ -24,9 +24,9 @@ IPOPT through CasADi.
   task (ii) capsule + gripper in a hexagon, task (iii) in-hand rotation with three fingers (and its
   time-stepping variant), each re-simulated forward and measured.
 
-Run time: fast mode (N = 20-40 per task, same T) about 2-3 minutes of CPU on 2 cores (longer in
-wall time on a loaded machine); paper mode (N = 180, 160, 200, each warm-started from a coarser
-solution: the fast-mode N, capsule_gripper N = 40; at most 2,500 IPOPT iterations per stage, tasks
+Run time: fast mode (N = 40-100 per task, same T, each warm-started from a solution at N = 20-40)
+about 3-4 minutes on 2 cores (longer on a loaded machine); paper mode (N = 180, 160, 200, each
+warm-started from a solution at N = 40; at most 2,500 IPOPT iterations per stage, tasks
 in 2 workers) about 10 minutes (1-2 min per task on a quiet machine, capsule_gripper 5-6 min; see
 `benchmarks/bench_contact_optimisation.py` and its results).
 """),
@@ -66,8 +66,8 @@ contact_tasks.PENALTY_HOMOTOPY, contact_tasks.FUNNEL_PENALTY, contact_tasks.TS_H
 ## Solve all tasks
 
 Each task is built as a multi-stage NLP (13), solved by IPOPT (MUMPS) over its homotopy stages,
-warm-started stage to stage (paper mode: first at the fast-mode N, then interpolated to the
-paper's N); then the controls are replayed by an independent forward integration of the same
+warm-started stage to stage (in both modes first at a coarser N, then interpolated to the
+task's N for the last stage: the same code at fewer intervals in fast mode); then the controls are replayed by an independent forward integration of the same
 contact model, started on the optimised branch of each implicit step, and the use of the
 environment (finger and edge forces over time, the handover, the lift, the gait) is measured.
 """),

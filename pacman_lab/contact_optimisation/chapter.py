@@ -180,7 +180,7 @@ class Params:
     # scaling, lifted or condensed): with one step (1e3 -> 1e5) disk_env 484 + 14 iterations to f 3.04, disk_env_lift
     # 785 + 7 to f 0.478; disk_three_ts from its then fast N = 20 with two (rho 1 -> 10 -> 100)
     # 797 + 1,103 + 218 to f 0.067 (one step: the cap in the rho = 100 stage; an intermediate N = 60:
-    # the cap), and from N = 40 (its fast N now) 842 iterations with none, 857 + 470 with one, 1,239
+    # the cap), and from N = 40 (its coarse N now) 842 iterations with none, 857 + 470 with one, 1,239
     # + 83 + 97 with two. Not for disk_three (320 iterations there without, 1,473 + 782 with one step)
     # nor capsule_gripper (rho = 1 at N = 160 stops at the cap; so does a chain 20 -> 40 -> 80 -> 160).
     fine_weight_steps: tuple[tuple[str, int], ...] = (("disk_env", 1), ("disk_env_lift", 1))
@@ -209,22 +209,33 @@ class Params:
     @classmethod
     def paper(cls) -> "Params":
         """The paper's N (and so h = T/N): 180, 160, 200 (Sec. VI-A.1, VI-A.2, VI-B), each
-        warm-started by interpolation from the fast-mode N, capsule_gripper from N = 40 (twice its
-        fast N; 4x coarser, as the others are 4.5-5x). From N = 20 its paper-N stage converged in
+        warm-started by interpolation from the coarse N of fast mode (40), capsule_gripper from N = 40
+        too (twice its fast-mode coarse N; 4x coarser, as the others are 4.5-5x). From N = 20 its paper-N stage converged in
         1,427 iterations to another gait (corner P2, not the wall P3P4 and corner P3 the paper
         describes); from N = 40 in 2,084 to one that uses P3P4 and corner P3, at a lower cost (f 1.06
         against 1.26; ``consistent_fine``). At most 2,500 IPOPT iterations per stage, so that a
         paper run ends; a capped solve reports ``Maximum_Iterations_Exceeded`` and the chapter says so."""
-        return cls(coarse_N=tuple({**dict(cls.fast().N), "capsule_gripper": 40}.items()), max_iter=2500)
+        return cls(coarse_N=tuple({**dict(cls.fast().coarse_N), "capsule_gripper": 40}.items()), max_iter=2500)
 
     @classmethod
     def fast(cls) -> "Params":
-        """Same tasks, horizons T and code; fewer intervals N (larger h)."""
-        # disk_three_ts at 40 (not 20): its paper-N stage then starts from a 5x coarser solution, as
-        # disk_three's does; from N = 20 (10x) it needed rho 1 -> 10 -> 100 again at N = 200 on the
-        # second machine (109 s; from 40, the final stage alone: 842 iterations, 58 s, benchmark)
-        return cls(N=(("disk_env", 40), ("disk_env_lift", 40), ("capsule_gripper", 20), ("disk_three", 40),
-                      ("disk_three_ts", 40)), max_iter=1500, animation_frames=16)
+        """Same tasks, horizons T and code path as ``paper``, fewer intervals N (larger h): the
+        whole homotopy at the coarse N (that of ``paper`` but capsule_gripper's, 20), then the
+        last stage at the fast N (2-2.5x finer than the coarse N, 2-2.25x coarser than the paper's;
+        capsule_gripper's 40 is its paper-mode coarse N, 4x coarser than the paper's)."""
+        # Measured (fast N from the coarse N, iterations at each level, s): disk_env 40 -> 80, 437
+        # + 226, 25 s; disk_env_lift 40 -> 80, 702 + 156, 24 s; capsule_gripper 20 -> 40, 726 +
+        # 1,054, 52 s; disk_three 40 -> 100, 1,353 + 546, 63 s; disk_three_ts 40 -> 80, 1,422 +
+        # 926, 51 s. Nearer levels failed: disk_three 40 -> 80 (Restoration_Failed), 30 -> 40
+        # (Infeasible_Problem_Detected), disk_env 30 -> 40 and disk_three_ts 20 -> 40 (the cap);
+        # disk_env and disk_three do not converge at a coarse N of 20. disk_three_ts at 40 (not
+        # 20): its paper-N stage then starts from a 5x coarser solution, as disk_three's does; from
+        # N = 20 (10x) it needed rho 1 -> 10 -> 100 again at N = 200 on the second machine (109 s;
+        # from 40, the final stage alone: 842 iterations, 58 s, benchmark)
+        return cls(N=(("disk_env", 80), ("disk_env_lift", 80), ("capsule_gripper", 40), ("disk_three", 100),
+                      ("disk_three_ts", 80)),
+                   coarse_N=(("disk_env", 40), ("disk_env_lift", 40), ("capsule_gripper", 20), ("disk_three", 40),
+                             ("disk_three_ts", 40)), max_iter=1500, animation_frames=16)
 
     def n_of(self, task: str) -> int:
         return dict(self.N)[task]
@@ -333,6 +344,10 @@ def solve_task(task: str, N: int, params: Params, require_success: bool = False)
     sol = opt.solve(require_success=require_success)
     for s in sol.stats:
         s["N"] = N
+    if 0 < Nc < N:
+        # the coarse homotopy failed: the task was solved directly at N; its failed stages stay in
+        # the record (and the chapter names them), their iterations and time counted
+        sol.stats = [dict(s, N=Nc, coarse_failed=True) for s in csol.stats] + sol.stats
     return model, prob, opt, sol
 
 
@@ -702,7 +717,7 @@ class Results:
             lines.append(f"- **{t.task}** ({t.spec.model}, N = {t.N}, h = {t.h * 1000:.0f} ms): n = {t.size['n']}"
                          + (f" vs the paper's {pn} ({_count_note(t)})" if pn != "-" else "")
                          + f"; IPOPT {t.status} after {t.iterations} iterations in {t.solve_time:.1f} s over "
-                         f"{len(t.stats)} homotopy stages. {_claim_text(t)}.")
+                         f"{len(t.stats)} homotopy stages{_fallback_text(t)}. {_claim_text(t)}.")
         rs_lines = []
         for t in self.tasks:
             if t.resim:
@@ -746,8 +761,8 @@ class Results:
                   "(tipped onto P2P3 against P3P4, pivoted about its end in corner P3, slid back), impulses and timing free. "
                   "With the earlier, wider hexagon and the paper's kind of guess (hand closed on the capsule, rotating with "
                   "q_O) the optimum turned the capsule on P2P3 alone."
-                  + (" At the paper's N the interpolated coarser solution cuts into the edges (a capsule pivoting "
-                     "between two coarse steps, interpolated linearly), and from it IPOPT did not converge; the paper-N "
+                  + (" At the task's N the interpolated coarser solution cuts into the edges (a capsule pivoting "
+                     "between two coarse steps, interpolated linearly), and from it IPOPT did not converge; the fine "
                      "stage starts from it made consistent (`tasks.ts_consistent_guess`: no penetration, eq. 8a, the "
                      "cones and slip rates of 9a-c; `Params.consistent_fine`) with IPOPT's cold-start barrier and bound "
                      "push. Which gait that optimum uses is measured in the claims above: it need not be the coarse "
@@ -757,18 +772,28 @@ class Results:
                   "contact inequalities (lambda_N^i + lambda_N^j >= eps h); without them the optimum flicked the disk once "
                   "with tiny impulses and let it coast, no finger in contact and no sliding (0.0 cm/s). The guess holds "
                   "the squeeze while the disk turns under the fingers.",
-                  "- Paper mode solves each task at a coarser N first (whole homotopy; "
+                  "- Each task is solved at a coarser N first (whole homotopy; "
                   + ", ".join(f"{t} {n}" for t, n in (self.params.coarse_N or Params.paper().coarse_N))
-                  + ": the fast-mode N, but capsule_gripper's, see `Params.paper`), interpolates that solution to the "
-                  "paper's N and solves the last homotopy stage there (`interpolate_guess`)" + _weight_steps_text(self.params)
+                  + "; `Params.fast`, `Params.paper`), that solution interpolated to the task's N and the last "
+                  "homotopy stage solved there (`interpolate_guess`)" + _weight_steps_text(self.params)
                   + "; the iterations and times of both levels are summed in the table.",
                   "- Time stepping: 9a-c are kept as a >= 0, b >= 0 and the products a b (scaled) are penalised in the "
                   "cost with a weight rho raised 1 -> 10 -> 100 over the homotopy (a Scholtes bound a b <= eps is in the "
-                  "code but left inactive, eps = 1e3); IPOPT runs with the monotone barrier update. The residual "
+                  "code, `tasks.TS_HOMOTOPY`, but left out: eps = inf; as an inactive bound, eps = 1e3, its rows made "
+                  "each iteration a third dearer); IPOPT runs with the monotone barrier update. The residual "
                   "min(a, b) is reported, not assumed zero.",
                   f"- Fast mode keeps T and reduces N, so h is {_fast_h_ratio()} the paper's: the stiff spring is then "
                   "less resolved and the behaviours may differ from the paper-mode solution."]
         return "\n".join(lines)
+
+
+def _fallback_text(t: "TaskResult") -> str:
+    """Names a coarse homotopy that failed (``solve_task`` then solved at N directly), or ""."""
+    bad = [s for s in t.stats if s.get("coarse_failed")]
+    if not bad:
+        return ""
+    return (f" (the coarse homotopy at N = {bad[-1]['N']} ended {bad[-1]['status']} in stage {bad[-1]['stage']}, "
+            f"so N = {t.N} was solved directly from the task's guess; both counted)")
 
 
 def _fast_h_ratio() -> str:

@@ -93,8 +93,11 @@ PENALTY_HOMOTOPY = [  # Sec. IV-C: a wide, elastic funnel first, then closed to 
 # final weight makes it (nearly) exact -- a cheap slack would turn the environment's friction into
 # an actuator (slip inside the funnel + a free f_T)
 FUNNEL_PENALTY = [0.0, 100.0, 1e3, 1e5]
-# time stepping, 9a-c: (eps, rho) per homotopy stage: relaxation a b <= eps and penalty rho * sum(a b)
-TS_HOMOTOPY = [(1e3, 1.0), (1e3, 10.0), (1e3, 100.0)]
+# time stepping, 9a-c: (eps, rho) per homotopy stage: relaxation a b <= eps and penalty rho * sum(a b).
+# eps = inf: no Scholtes bound, its rows left out of the NLP. Kept in as an inactive bound (eps = 1e3)
+# they were a third of the constraint rows and made every IPOPT iteration of capsule_gripper's
+# paper-N stage a third dearer (152 -> 100 ms, measured)
+TS_HOMOTOPY = [(np.inf, 1.0), (np.inf, 10.0), (np.inf, 100.0)]
 
 
 @dataclass(frozen=True)
@@ -385,11 +388,13 @@ def _ts_problem(name: str, model: TimeSteppingModel, N: int, T: float, mu: float
 
     Complementarity (9a-c): a >= 0, b >= 0, and the scaled products (a/a_s)(b/b_s) penalised in the
     cost with the weight rho that ``TS_HOMOTOPY`` raises stage by stage. A Scholtes bound
-    (a/a_s)(b/b_s) <= eps is among the constraints, but ``TS_HOMOTOPY`` leaves it inactive (eps = 1e3).
+    (a/a_s)(b/b_s) <= eps is among the constraints when a stage of ``TS_HOMOTOPY`` has a finite
+    eps; as set (eps = inf) it is left out.
     """
     c, nq = model.n_contacts, model.nq
     h = T / N
     layout = Layout([("lam_n", c), ("lam_t", 2 * c), ("gam", c), ("q", nq), ("v", nq)])
+    scholtes = any(np.isfinite(e) for e, _ in TS_HOMOTOPY)  # rows of the bound a b <= eps, or none
     L_ref, v_ref = 0.01, 0.1
     nt = model.n_tips
 
@@ -408,7 +413,7 @@ def _ts_problem(name: str, model: TimeSteppingModel, N: int, T: float, mu: float
         bs, prods = ca.vertcat(*bs), ca.vertcat(*prods)
         dv_h = (d["v"][3:] - vk[3:]) / h
         pair_rows = [(d["lam_n"][i] + d["lam_n"][j] - eps_pair * h) / lam_ref for i, j in pairs]
-        g = ca.vertcat(eq8, bs, prods - eps, dv_h, model.tip_env_gaps(d["q"]), *pair_rows)
+        g = ca.vertcat(eq8, bs, *([prods - eps] if scholtes else []), dv_h, model.tip_env_gaps(d["q"]), *pair_rows)
         lam_f = ca.vertcat(d["lam_n"][:nt], d["lam_t"][: 2 * nt]) / lam_ref
         lam_e = ca.vertcat(d["lam_n"][nt:], d["lam_t"][2 * nt :]) / lam_ref
         l = weights["lam_fingers"] * ca.sumsqr(lam_f) + weights["lam_env"] * ca.sumsqr(lam_e)
@@ -421,13 +426,14 @@ def _ts_problem(name: str, model: TimeSteppingModel, N: int, T: float, mu: float
     n_tipenv = nt * len(model.edges)
     nh = model.hand.nq
     npr = len(pairs)
-    lbg = np.r_[np.zeros(nq + 3), np.zeros(npair), np.full(npair, -np.inf), -np.asarray(ah_max), np.zeros(n_tipenv), np.zeros(npr)]
-    ubg = np.r_[np.zeros(nq + 3), np.full(npair, np.inf), np.zeros(npair), np.asarray(ah_max), np.full(n_tipenv, np.inf),
+    nsch = npair if scholtes else 0
+    lbg = np.r_[np.zeros(nq + 3), np.zeros(npair), np.full(nsch, -np.inf), -np.asarray(ah_max), np.zeros(n_tipenv), np.zeros(npr)]
+    ubg = np.r_[np.zeros(nq + 3), np.full(npair, np.inf), np.zeros(nsch), np.asarray(ah_max), np.full(n_tipenv, np.inf),
                 np.full(npr, np.inf)]
     qs = np.r_[0.05, 0.05, 1.0, np.full(nh, 0.05)]
     vs = np.r_[0.1, 0.1, 1.0, np.full(nh, 0.1)]
     w_scale = np.r_[np.full(c, lam_ref), np.full(2 * c, lam_ref), np.full(c, v_ref), qs, vs]
-    g_scale = np.r_[qs * h * 10, np.full(3, lam_ref), np.ones(npair), np.ones(npair), np.asarray(ah_max), np.full(n_tipenv, 0.05),
+    g_scale = np.r_[qs * h * 10, np.full(3, lam_ref), np.ones(npair), np.ones(nsch), np.asarray(ah_max), np.full(n_tipenv, 0.05),
                     np.ones(npr)]
     big = 10.0
     lbw = np.tile(np.r_[np.zeros(4 * c), q_lb, -big, -big, -big, -np.asarray(vh_max)][:, None], (1, N))

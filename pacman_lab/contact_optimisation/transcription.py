@@ -186,7 +186,9 @@ class TrajectoryOptimiser:
                      "ipopt.warm_start_slack_bound_push": 1e-6})
         warm.update(prob.meta.get("ipopt", {}))
         warm.update(extra_opts or {})
-        self.solver_warm = ca.nlpsol(f"nlp_{prob.name}_warm", "ipopt", nlp, warm)
+        # built on first use: a single-stage solve (the coarse-to-fine stage) never needs it, and
+        # building an expanded solver is much of the set-up time at the paper's N
+        self._nlp, self._warm_opts, self._solver_warm = nlp, warm, None
         self.fg = ca.Function("fg", [V, P], [nlp["f"], nlp["g"]])  # f(v), g(v) of eq. 13 as handed to IPOPT
         self.build_time = time.perf_counter() - t0
         kw = self._keep_w
@@ -195,6 +197,13 @@ class TrajectoryOptimiser:
         kg = self._keep_g
         self._lbg = np.tile(prob.lbg[kg] / prob.g_scale[kg], N)
         self._ubg = np.tile(prob.ubg[kg] / prob.g_scale[kg], N)
+
+    @property
+    def solver_warm(self):
+        """The solver of the homotopy stages after the first (IPOPT warm-started, Sec. IV-C)."""
+        if self._solver_warm is None:
+            self._solver_warm = ca.nlpsol(f"nlp_{self.prob.name}_warm", "ipopt", self._nlp, self._warm_opts)
+        return self._solver_warm
 
     def _condense_map(self, condense: bool) -> None:
         """vec(W_s) = A v + c: the scaled full columns from the NLP's variables v (sparse, linear).
