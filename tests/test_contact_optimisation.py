@@ -230,8 +230,9 @@ def test_capsule_guess_lays_on_floor_against_wall_then_pivots_in_corner():
 
 
 def test_scholtes_rows_only_with_a_finite_eps(monkeypatch):
-    """9a-c's Scholtes bound (a/a_s)(b/b_s) <= eps: left out of the NLP with eps = inf (as set), one
-    row per complementarity pair when a stage of ``TS_HOMOTOPY`` has a finite eps."""
+    """9a-c's Scholtes bound (a/a_s)(b/b_s) <= eps: one row per complementarity pair when a stage of
+    ``TS_HOMOTOPY`` has a finite eps, left out of the NLP with eps = inf."""
+    monkeypatch.setattr(tasks, "TS_HOMOTOPY", [(np.inf, 1.0), (np.inf, 10.0)])
     _, prob = tasks.build("capsule_gripper", 4)
     monkeypatch.setattr(tasks, "TS_HOMOTOPY", [(1.0, 1.0), (0.1, 10.0)])
     model, relaxed = tasks.build("capsule_gripper", 4)
@@ -252,9 +253,9 @@ def test_three_finger_time_stepping_keeps_pairwise_contact_rows():
     model, prob = tasks.build("disk_three_ts", 10)
     G = tasks.GEOMETRY["disk_three"]
     nq, c = model.nq, model.n_contacts
-    # eq. 8, the b >= 0 rows of 9a-c (4 per contact; no Scholtes rows: eps = inf), the hand's
-    # accelerations, no tip-edge gaps (no edges), the three pairs
-    n_rows = nq + 3 + 4 * c + model.hand.nq + 0 + 3
+    # eq. 8, the b >= 0 and Scholtes rows of 9a-c (4 + 4 per contact), the hand's accelerations,
+    # no tip-edge gaps (no edges), the three pairs
+    n_rows = nq + 3 + 8 * c + model.hand.nq + 0 + 3
     assert prob.lbg.size == n_rows and np.all(prob.lbg[-3:] == 0) and np.all(np.isinf(prob.ubg[-3:]))
     lam = prob.guess[prob.layout.slice("lam_n")]
     h = prob.h
@@ -358,12 +359,12 @@ def test_fine_mumps_workspace_reaches_the_fine_stage_and_keeps_its_solve():
 
     from pacman_lab.contact_optimisation import chapter
 
-    base = replace(chapter.Params.fast(), tasks=("disk_three_ts",), N=(("disk_three_ts", 20),),
-                   coarse_N=(("disk_three_ts", 10),), max_iter=300, fine_weight_steps=())
+    base = replace(chapter.Params.fast(), tasks=("disk_three_ts",), N=(("disk_three_ts", 16),),
+                   coarse_N=(("disk_three_ts", 8),), max_iter=300, fine_weight_steps=())
     out = {}
     for pct in (1000, 100, 0):
-        *_, sol = chapter.solve_task("disk_three_ts", 20, replace(base, fine_mumps_workspace=pct))
-        assert [s["N"] for s in sol.stats] == [10, 10, 10, 20]  # the coarse homotopy ran whole, then the fine stage
+        *_, sol = chapter.solve_task("disk_three_ts", 16, replace(base, fine_mumps_workspace=pct))
+        assert [s["N"] for s in sol.stats] == [8, 8, 8, 16]  # the coarse homotopy ran whole, then the fine stage
         out[pct] = ([(s["status"], s["iterations"]) for s in sol.stats], sol.f)
     assert out[100] == out[1000]
     assert out[0] != out[1000]

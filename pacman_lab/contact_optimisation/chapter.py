@@ -779,8 +779,8 @@ class Results:
                   + "; the iterations and times of both levels are summed in the table.",
                   "- Time stepping: 9a-c are kept as a >= 0, b >= 0 and the products a b (scaled) are penalised in the "
                   "cost with a weight rho raised 1 -> 10 -> 100 over the homotopy (a Scholtes bound a b <= eps is in the "
-                  "code, `tasks.TS_HOMOTOPY`, but left out: eps = inf; as an inactive bound, eps = 1e3, its rows made "
-                  "each iteration a third dearer); IPOPT runs with the monotone barrier update. The residual "
+                  "code but left inactive, eps = 1e3; left out, each iteration is a third cheaper, but IPOPT then "
+                  "found the capsule a gait without the wall, `tasks.TS_HOMOTOPY`); IPOPT runs with the monotone barrier update. The residual "
                   "min(a, b) is reported, not assumed zero.",
                   f"- Fast mode keeps T and reduces N, so h is {_fast_h_ratio()} the paper's: the stiff spring is then "
                   "less resolved and the behaviours may differ from the paper-mode solution."]

@@ -94,10 +94,13 @@ PENALTY_HOMOTOPY = [  # Sec. IV-C: a wide, elastic funnel first, then closed to 
 # an actuator (slip inside the funnel + a free f_T)
 FUNNEL_PENALTY = [0.0, 100.0, 1e3, 1e5]
 # time stepping, 9a-c: (eps, rho) per homotopy stage: relaxation a b <= eps and penalty rho * sum(a b).
-# eps = inf: no Scholtes bound, its rows left out of the NLP. Kept in as an inactive bound (eps = 1e3)
-# they were a third of the constraint rows and made every IPOPT iteration of capsule_gripper's
-# paper-N stage a third dearer (152 -> 100 ms, measured)
-TS_HOMOTOPY = [(np.inf, 1.0), (np.inf, 10.0), (np.inf, 100.0)]
+# The bound is kept, inactive (eps = 1e3). With eps = inf its rows are left out of the NLP, a third
+# of the constraint rows, and an iteration of capsule_gripper's paper-N stage costs 100 instead of
+# 152 ms; but IPOPT's paths change (measured in a paper run, commit 23d0782): capsule_gripper's
+# paper-N stage converged in 2,211 iterations (213 s) to a gait without wall P3P4 or corner P3 (1
+# of its 5 claims), and disk_three_ts's coarse homotopy ended Restoration_Failed (then solved
+# directly at N = 200 in 3,099 iterations, 248 s, against 842 from its N = 40 solution)
+TS_HOMOTOPY = [(1e3, 1.0), (1e3, 10.0), (1e3, 100.0)]
 
 
 @dataclass(frozen=True)
@@ -389,7 +392,7 @@ def _ts_problem(name: str, model: TimeSteppingModel, N: int, T: float, mu: float
     Complementarity (9a-c): a >= 0, b >= 0, and the scaled products (a/a_s)(b/b_s) penalised in the
     cost with the weight rho that ``TS_HOMOTOPY`` raises stage by stage. A Scholtes bound
     (a/a_s)(b/b_s) <= eps is among the constraints when a stage of ``TS_HOMOTOPY`` has a finite
-    eps; as set (eps = inf) it is left out.
+    eps; as set it is inactive (eps = 1e3), and with eps = inf it is left out.
     """
     c, nq = model.n_contacts, model.nq
     h = T / N
