@@ -203,7 +203,16 @@ class Params:
     # 3.3 lambda_ref) or 1.15 (helpers 0.015 lambda_ref), the same P1P2 gait. With the guess as
     # kept: a bound push of 1e-6 (mu_init 0.1) Solve_Succeeded in 1,664 iterations to f 1.18, the
     # same gait; mu_linear_decrease_factor 0.1, 1,526 to f 1.37; MUMPS unscaled (``UNSCALED_KKT``)
-    # Infeasible_Problem_Detected after 2,427.
+    # Infeasible_Problem_Detected after 2,427. From the N = 40 solution (2,084 iterations as set:
+    # ~700 at mu 0.1 and 0.02, then ~1,370 at mu 2e-6 while f falls from 1.38 to 1.06; all but 1%
+    # of them with an inertia correction, i.e. two or more MUMPS factorisations), measured and not
+    # kept: a barrier decreasing linearly (mu_superlinear_decrease_power 1.01), 1,886 iterations to
+    # f 1.05, the same gait; with mu_linear_decrease_factor 0.5 too, 1,731 to f 1.15 (22 steps on
+    # P3P4); the inertia-free curvature test (neg_curv_test_tol 1e-12), the cap at f 2.04; a
+    # limited-memory Hessian, the cap; the complementarity penalty's Hessian left out (``hess_lag``),
+    # at N = 40 from 20 the cap instead of 1,054 iterations; the guess's steps projected one by one
+    # onto eq. 8-9 (each a small NLP) before the solve: restoration at iteration 29 (mu 0.1) or 1
+    # (mu 1e-4); the projection drifts 1.1 rad from the guess and fails at 5 of the 160 steps.
     consistent_fine: tuple[str, ...] = ("capsule_gripper",)
 
     @classmethod
