@@ -298,6 +298,21 @@ def test_capped_paper_solve_is_reported_not_required():
     assert reported["measured: (not converged) disk_env: IPOPT converged (Maximum_Iterations_Exceeded)"] is False
 
 
+def test_both_modes_take_the_coarse_to_fine_path():
+    """Fast mode runs the code paper mode runs: every task is solved at a coarser N first, then at its
+    own N from that solution; fast mode only has fewer intervals at both levels."""
+    from pacman_lab.contact_optimisation import Params
+    from pacman_lab.contact_optimisation.chapter import ALL_TASKS
+
+    fast, paper = Params.fast(), Params.paper()
+    for p in (fast, paper):
+        assert set(dict(p.coarse_N)) == set(ALL_TASKS)
+        assert all(0 < dict(p.coarse_N)[t] < p.n_of(t) for t in ALL_TASKS)
+    assert all(fast.n_of(t) < paper.n_of(t) and dict(fast.coarse_N)[t] <= dict(paper.coarse_N)[t] for t in ALL_TASKS)
+    same = ("consistent_fine", "condense_midpoints", "unscaled_fine", "fine_weight_steps", "fine_mumps_workspace", "graph")
+    assert all(getattr(fast, f) == getattr(paper, f) for f in same)
+
+
 def test_failed_coarse_homotopy_is_recorded_and_named():
     """A coarse homotopy that fails: the task is solved at N directly, the failed coarse stage stays
     in the record (its iterations counted) and the discussion names it."""

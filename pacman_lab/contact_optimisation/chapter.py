@@ -806,7 +806,7 @@ def _fallback_text(t: "TaskResult") -> str:
 
 
 def _fast_h_ratio() -> str:
-    """How much longer fast mode's time steps are than the paper's, over the tasks ("4.5-8x")."""
+    """How much longer fast mode's time steps are than the paper's, over the tasks ("2-4x")."""
     fast, paper = Params.fast(), Params.paper()
     r = [paper.n_of(t) / fast.n_of(t) for t in ALL_TASKS]
     return f"{min(r):.2g}-{max(r):.2g}x"
