@@ -245,6 +245,10 @@ def test_scholtes_rows_only_with_a_finite_eps(monkeypatch):
     g1, g2 = (np.array(F(wp, w, relaxed.ref[:, 0], p)[0]).ravel() for p in relaxed.homotopy)
     assert np.allclose(g1[extra] - g2[extra], -0.9)  # the products minus eps: eps 1 -> 0.1
     assert np.array_equal(np.delete(g1, np.r_[extra]), np.delete(g2, np.r_[extra]))
+    monkeypatch.setattr(tasks, "TS_HOMOTOPY", [(np.inf, 1.0), (0.1, 10.0)])
+    with pytest.raises(ValueError, match=re.escape("tasks.TS_HOMOTOPY: eps must be finite in every stage or inf in "
+                                                   "every stage (no Scholtes rows), got [inf, 0.1]")):
+        tasks.build("capsule_gripper", 4)
 
 
 def test_three_finger_time_stepping_keeps_pairwise_contact_rows():

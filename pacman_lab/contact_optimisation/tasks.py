@@ -397,7 +397,12 @@ def _ts_problem(name: str, model: TimeSteppingModel, N: int, T: float, mu: float
     c, nq = model.n_contacts, model.nq
     h = T / N
     layout = Layout([("lam_n", c), ("lam_t", 2 * c), ("gam", c), ("q", nq), ("v", nq)])
-    scholtes = any(np.isfinite(e) for e, _ in TS_HOMOTOPY)  # rows of the bound a b <= eps, or none
+    finite = [bool(np.isfinite(e)) for e, _ in TS_HOMOTOPY]
+    if any(finite) and not all(finite):
+        # the rows are the NLP's structure, the same in every stage: eps = inf there would put -inf in g
+        raise ValueError(f"tasks.TS_HOMOTOPY: eps must be finite in every stage or inf in every stage "
+                         f"(no Scholtes rows), got {[e for e, _ in TS_HOMOTOPY]}")
+    scholtes = all(finite)  # rows of the bound a b <= eps, or none
     L_ref, v_ref = 0.01, 0.1
     nt = model.n_tips
 
