@@ -123,7 +123,7 @@ def main() -> None:
             else:
                 params = replace(DEFAULT_PARAMS, threshold=float(thr))
                 m = obj._scan_mesh_m
-                parts, meta = decompose(m.vertices, m.faces, params, key=obj.sha256)
+                parts, meta = decompose(m.vertices, m.faces, params, key=obj.decomposition_key)
                 hulls = hull_parts(parts)
                 for h in hulls:
                     h.apply_transform(obj.scan_to_object)
@@ -141,7 +141,7 @@ def main() -> None:
             results["runs"].append(rec)
             out.write_text(json.dumps(results, indent=1))
         if args.export:
-            src = cache_file(obj.sha256, DEFAULT_PARAMS)
+            src = cache_file(obj.decomposition_key, DEFAULT_PARAMS)
             dst = paths.ASSETS / "objects" / "decomp"
             dst.mkdir(parents=True, exist_ok=True)
             if src is not None and src.parent != dst:

@@ -311,9 +311,10 @@ def test_cached_scan_decompositions(name):
     from pacman_lab.objects.decomposition import DEFAULT_PARAMS, cache_file
 
     o = load_object(name)
-    hit = cache_file(o.sha256, DEFAULT_PARAMS)
-    if hit is None:
-        pytest.skip(f"no cached decomposition for {name} (run benchmarks/bench_objects.py --export)")
+    hit = cache_file(o.decomposition_key, DEFAULT_PARAMS)
+    # committed with the repository: a missing entry is a defect (coacd would run for minutes)
+    assert hit is not None and hit.parent.name == "decomp" and "assets" in hit.parts, (
+        f"no committed decomposition for {name} (run benchmarks/bench_objects.py --export)")
     parts = o.collision_parts()
     assert o.decomposition_info()["cached"] and len(parts) == o.decomposition_info()["n_parts"]
     assert all(p.is_convex for p in parts)

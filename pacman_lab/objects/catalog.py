@@ -35,7 +35,7 @@ from pathlib import Path
 import numpy as np
 
 from . import database as db
-from .decomposition import DEFAULT_PARAMS, CoacdParams, decompose, hull_parts
+from .decomposition import DEFAULT_PARAMS, CoacdParams, decompose, hull_parts, scan_key
 from .frames import find_object_frame
 from .mass import MassProperties, shell_mass_properties, solid_mass_properties, voxel_volume
 from .procedural import BUILDERS
@@ -98,6 +98,7 @@ class KitchenObject:
     feature: str | None = None  # what x points at, if anything
     note: str = ""
     convex_parts: list | None = None  # procedural: convex parts by construction
+    decomposition_key: str | None = None  # scans: file sha256 + load settings (decomposition.scan_key)
     _scan_mesh_m: object = field(default=None, repr=False)
 
     @property
@@ -125,7 +126,7 @@ class KitchenObject:
         if self.convex_parts is not None:
             return [p.copy() for p in self.convex_parts]  # callers may move them in place
         m = self._scan_mesh_m
-        parts, _ = decompose(m.vertices, m.faces, params, key=self.sha256)
+        parts, _ = decompose(m.vertices, m.faces, params, key=self.decomposition_key)
         hulls = hull_parts(parts)
         for h in hulls:
             h.apply_transform(self.scan_to_object)
@@ -135,7 +136,7 @@ class KitchenObject:
         if self.convex_parts is not None:
             return {"n_parts": len(self.convex_parts), "cached": True, "by_construction": True}
         m = self._scan_mesh_m
-        return decompose(m.vertices, m.faces, params, key=self.sha256)[1]
+        return decompose(m.vertices, m.faces, params, key=self.decomposition_key)[1]
 
 
 def load_scan_file(path: Path, name: str | None = None, *, mass: float | None = None,
@@ -167,7 +168,8 @@ def load_scan_file(path: Path, name: str | None = None, *, mass: float | None = 
     return KitchenObject(
         name=name, mesh=mesh, mass_properties=mp, source=source or f"scan:{path.name}",
         is_stand_in=False, volume=vol, volume_method="voxel fill (surface voxels + enclosed cavities)",
-        sha256=sha, scan_to_object=frame.T, feature=frame.feature, note=note, _scan_mesh_m=raw,
+        sha256=sha, scan_to_object=frame.T, feature=frame.feature, note=note,
+        decomposition_key=scan_key(sha, scale), _scan_mesh_m=raw,
     )
 
 

@@ -7,10 +7,15 @@ simulation speed, so decompositions are computed once and looked up in:
 2. ``<cache>/decomp/<key>.npz`` with ``<cache>`` = ``pacman_lab.core.paths.cache_dir()``
    (``$PACMAN_LAB_CACHE`` or ``~/.cache/pacman-lab``), written after a computation.
 
-``key = <mesh key>-<sha256 of the canonical parameter JSON>[:12]``. The mesh key of a scan is its
-file's sha256 (stable across machines, unlike a hash of transformed float vertices); of any other
-mesh the sha256 of its float64 vertices and int64 faces. Parts are stored in the coordinates of
-the mesh that was decomposed; callers transform them.
+``key = <mesh key>[:24]-<sha256 of the canonical parameter JSON>[:12]``. The mesh key names the
+geometry actually decomposed. For a scan it is :func:`scan_key`: the file's sha256 plus every load
+setting that changes the vertices (the scale to metres), stable across machines unlike a hash of
+transformed floats; for any other mesh, the sha256 of its float64 vertices and int64 faces. Parts
+are stored in the coordinates of the mesh that was decomposed; callers transform them.
+
+A cache hit is checked against the mesh it is served for: the parts' bounding box must agree with
+the mesh's within :data:`BBOX_TOLERANCE`. An entry that does not (a stale or mislabelled file) is
+passed over with a :class:`DecompositionCacheWarning` naming it, and the parts are recomputed.
 
 Chosen settings (:data:`DEFAULT_PARAMS`: coacd defaults except ``threshold=0.1``), measured with
 ``benchmarks/bench_objects.py`` (``benchmarks/results/objects.json``). Distances in mm between the
@@ -40,12 +45,23 @@ import hashlib
 import json
 import os
 import time
+import warnings
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
-__all__ = ["CoacdParams", "DEFAULT_PARAMS", "mesh_key", "decompose", "cache_file", "hull_parts"]
+__all__ = ["CoacdParams", "DEFAULT_PARAMS", "mesh_key", "scan_key", "decompose", "cache_file", "hull_parts",
+           "DecompositionCacheWarning", "BBOX_TOLERANCE", "bbox_mismatch"]
+
+#: (absolute m, share of the mesh's bounding-box diagonal): a cached decomposition is accepted when
+#: every corner of its parts' bounding box is within the larger of the two of the mesh's. coacd's
+#: parts of the committed scans stay within 1.3 mm; a wrong scale is off by tens of percent.
+BBOX_TOLERANCE = (3e-3, 0.02)
+
+
+class DecompositionCacheWarning(UserWarning):
+    """A cached decomposition did not fit the mesh it was looked up for and was recomputed."""
 
 
 @dataclass(frozen=True)
@@ -79,6 +95,24 @@ def mesh_key(vertices: np.ndarray, faces: np.ndarray) -> str:
     return h.hexdigest()
 
 
+def scan_key(file_sha256: str, scale: float) -> str:
+    """Mesh key of a scan loaded from a file with sha256 ``file_sha256`` at ``scale`` (file units
+    to metres): the same file at another scale is other geometry, so it gets another key."""
+    blob = json.dumps({"file_sha256": file_sha256, "scale": float(scale)}, sort_keys=True)
+    return hashlib.sha256(blob.encode()).hexdigest()
+
+
+def bbox_mismatch(parts: list[tuple[np.ndarray, np.ndarray]], vertices: np.ndarray) -> float | None:
+    """The largest corner distance (m) between the parts' and the mesh's bounding boxes when it
+    exceeds :data:`BBOX_TOLERANCE`, else None."""
+    v = np.asarray(vertices, dtype=float)
+    pv = np.vstack([np.asarray(p, dtype=float) for p, _ in parts])
+    lo, hi = v.min(axis=0), v.max(axis=0)
+    err = float(max(np.abs(pv.min(axis=0) - lo).max(), np.abs(pv.max(axis=0) - hi).max()))
+    tol = max(BBOX_TOLERANCE[0], BBOX_TOLERANCE[1] * float(np.linalg.norm(hi - lo)))
+    return err if err > tol else None
+
+
 def _dirs() -> list[Path]:
     from pacman_lab.core import paths
 
@@ -86,11 +120,14 @@ def _dirs() -> list[Path]:
 
 
 def cache_file(key: str, params: CoacdParams) -> Path | None:
+    """The first cache file named for ``key`` and ``params`` (committed assets, then user cache)."""
+    files = cache_files(key, params)
+    return files[0] if files else None
+
+
+def cache_files(key: str, params: CoacdParams) -> list[Path]:
     name = f"{key[:24]}-{params.key()}.npz"
-    for d in _dirs():
-        if (d / name).is_file():
-            return d / name
-    return None
+    return [d / name for d in _dirs() if (d / name).is_file()]
 
 
 def _save(path: Path, parts: list[tuple[np.ndarray, np.ndarray]], meta: dict) -> None:
@@ -128,12 +165,17 @@ def decompose(vertices: np.ndarray, faces: np.ndarray, params: CoacdParams = DEF
     from pacman_lab.core import paths
 
     key = key or mesh_key(vertices, faces)
-    hit = cache_file(key, params)
-    if hit is not None:
+    rejected = []
+    for hit in cache_files(key, params):
         parts, meta = _load(hit)
-        meta["cache"] = str(hit.name)
-        meta["cached"] = True
-        return parts, meta
+        err = bbox_mismatch(parts, vertices)
+        if err is None:
+            meta["cache"] = str(hit.name)
+            meta["cached"] = True
+            return parts, meta
+        rejected.append(hit)
+        warnings.warn(f"cached decomposition {hit} does not fit the mesh it was looked up for (bounding boxes "
+                      f"differ by {err * 1e3:.1f} mm); recomputing it", DecompositionCacheWarning, stacklevel=2)
     import coacd
 
     coacd.set_log_level("error")
@@ -148,6 +190,8 @@ def decompose(vertices: np.ndarray, faces: np.ndarray, params: CoacdParams = DEF
     meta = {"n_parts": len(parts), "seconds": dt, "params": asdict(params), "mesh_key": key}
     out_dir = Path(write_to) if write_to is not None else paths.cache_dir() / "decomp"
     path = out_dir / f"{key[:24]}-{params.key()}.npz"
+    if path in rejected and path.parent == paths.ASSETS / "objects" / "decomp":
+        path = paths.cache_dir() / "decomp" / path.name  # never overwrite a committed asset
     _save(path, parts, meta)
-    meta = dict(meta, cache=path.name, cached=False)
+    meta = dict(meta, cache=path.name, cached=False, recomputed_over=[str(p) for p in rejected])
     return parts, meta
