@@ -8,7 +8,7 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 BUILD  ?= build
-# IPOPT and BLAS spin a second thread for no gain on 2 cores (STACK-NOTES); pytest and the
+# IPOPT and BLAS spin a second thread for no gain on 2 cores (measured with IPOPT 3.14 + MUMPS); pytest and the
 # batch runner use the cores instead.
 export OMP_NUM_THREADS ?= 1
 export PYTHONHASHSEED ?= 0

@@ -1,4 +1,4 @@
-"""Planning time against graph size for the semantic planner of annex A.6 (issue 5).
+"""Planning time against graph size for the semantic planner of annex A.6.
 
 Random databases (a chain of strip workspaces, one table reaching all of them, hands reaching
 random workspaces, a few transitions per grasp) are grown until the graph has about 10^5

@@ -1,4 +1,4 @@
-"""Planner ratios of annex A.5 (issue 7): relaxing (soft-RRT*) against projecting, and OMPL.
+"""Planner ratios of annex A.5: relaxing (soft-RRT*) against projecting, and OMPL.
 
 One run measures, on the Sec. VI problem (``HandProblem``), with the same CPU budget and the same
 seeds for every planner: time to the first solution (CPU s), path cost after the budget (rad),

@@ -1,4 +1,4 @@
-"""Fidelity against cost of the A.1 grasp trial's numerical settings (issue 3, "Scale and speed").
+"""Fidelity against cost of the A.1 grasp trial's numerical settings.
 
 The speed target (10x real time per core) can be bought with a coarser step or fewer solver
 iterations; this benchmark measures what that costs in outcomes. The same postures (random mesh

@@ -1,4 +1,4 @@
-"""Speed of the A.1 grasp trial (issue 3, "Scale and speed").
+"""Speed of the A.1 grasp trial.
 
 Measures, in one run:
 * the simulated-to-wall-time ratio of a 5 s trial on one core (whole trial incl. scene

@@ -4,7 +4,7 @@ the DLR-HIT-II-like hand, each checked and drawn.
 Backs ``notebooks/00_models.ipynb`` with the chapter interface (``Params``, ``run``,
 ``Results``) so the notebook stays thin. Nothing here is new physics: it calls the models of
 ``pacman_lab.objects`` and ``pacman_lab.robots`` and checks the two invariants every chapter
-relies on: SAPIEN and Pinocchio agree on every link (issue 2, sec. 4), and the free closure of
+relies on: SAPIEN and Pinocchio agree on every link, and the free closure of
 the SoftHand reaches q* = E^-1 R^T eta clipped at the limits (A.1 eq. 2, Fig. 7).
 """
 from __future__ import annotations
@@ -31,7 +31,7 @@ class Params:
     robots: tuple = ROBOTS
     fk_configs: int = 25  # random configurations per robot for the FK agreement
     free_closure_s: float = 3.0  # s, A.1 phase 1 (about one second longer than the closure)
-    closure_tolerance: float = 0.02  # relative, issue 2 sec. 9
+    closure_tolerance: float = 0.02  # relative: the free closure must reach q* within 2 %
     fk_tolerance: float = 1e-6  # m
     seed: int = DEFAULT_SEED
 

@@ -1,4 +1,4 @@
-"""Batch runner (issue 2, Sec. 5): resume after a kill, failures recorded, never stops the batch."""
+"""Batch runner: resume after a kill, failures recorded, never stops the batch."""
 from __future__ import annotations
 
 import json

@@ -584,7 +584,7 @@ def test_time_scale_limits_speed_and_acceleration():
     assert np.all(np.max(np.abs(np.diff(np.vstack([path[0], q]), axis=0)), axis=1) <= vmax * dt + 1e-9)
 
 
-# ------------------------------------------------------------------ issue 5, session 2: physical execution fixes
+# ------------------------------------------------------------------ physical execution
 def test_floor_is_an_obstacle_beside_the_table(vito):
     """SAPIEN's ground (z = 0) is in the planner's model: an arm below it, off the table, collides."""
     q0 = vito.home()

@@ -1,4 +1,4 @@
-"""Objects (issue 2, Sec. 3): the A.2 Sec. III frame on the scans, search order and hashes,
+"""Objects: the A.2 Sec. III frame on the scans, search order and hashes,
 procedural kitchenware, mass properties, the decomposition cache, SAPIEN actors, bad input."""
 from __future__ import annotations
 

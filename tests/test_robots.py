@@ -1,4 +1,4 @@
-"""Robot URDFs (issue 2, section 4): SAPIEN and Pinocchio agree, facts are honoured, IK works."""
+"""Robot URDFs: SAPIEN and Pinocchio agree, facts are honoured, IK works."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Headless SAPIEN scene factory and URDF loading (issue 2, sections 5 and 9)."""
+"""Headless SAPIEN scene factory and URDF loading."""
 
 from __future__ import annotations
 

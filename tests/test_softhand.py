@@ -1,4 +1,4 @@
-"""SoftHand URDF writer and synergy handle (issue 2 Sec. 4 and 9; A.1 eq. 1-2)."""
+"""SoftHand URDF writer and synergy handle (A.1 eq. 1-2)."""
 
 from __future__ import annotations
 
@@ -175,7 +175,7 @@ def _free_closure(eta_max, side="right", T=2.5, dt=1 / 200, sr_joints="twin"):
 
 @pytest.mark.parametrize("eta,side,sr", [(1.0, "right", "twin"), (2.0, "left", "twin"), (1.0, "left", "single")])
 def test_free_closure_reaches_steady_state(eta, side, sr):
-    """q -> q* = E^-1 R^T eta clipped at the limits, within 2 % (issue 2 Sec. 9)."""
+    """q -> q* = E^-1 R^T eta clipped at the limits, within 2 %."""
     h, traj = _free_closure(eta, side, sr_joints=sr)
     q = h.collapse(traj[-1])
     qs = h.steady_state(eta)

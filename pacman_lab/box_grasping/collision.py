@@ -5,7 +5,7 @@ each of the fingers. In order to detect a collision we check if each one of the 
 constituting the point cloud is inside the boxes of the hand."
 
 The boxes describe the open hand (every flex and abduction angle 0) in the SoftHand's palm
-frame (+z along the fingers, +x the palm normal, thumb on +y), from the MODEL-FACTS numbers
+frame (+z along the fingers, +x the palm normal, thumb on +y), from the numbers of the SoftHand's public description (CentroEPiaggio/pisa-iit-soft-hand, soft_hand_description/model)
 that ``pacman_lab.robots.softhand`` also uses: palm box 36.5 x 91.1 x 84.8 mm centred at
 (-3.3, 0, 45.5) mm; each finger a box from its abduction joint along the finger, 14 mm wide
 (the finger width) and 25 mm thick (the knuckle, the thickest segment, so the box envelops
@@ -13,7 +13,7 @@ every segment), as long as knuckle + phalanges + fingertip + pad sphere (113 mm 
 fingers, 96.5 mm for the thumb).
 
 Beyond the paper's 6 boxes, ``HandBoxes.softhand(mount=True)`` adds a 7th box around the mount
-that our hand carries between the LWR flange and the palm (coupler, clamp and base, MODEL-FACTS;
+that our hand carries between the LWR flange and the palm (coupler, clamp and base of CentroEPiaggio/pisa-iit-soft-hand;
 ``pacman_lab.robots.softhand``). The mount is 66 mm thick against the palm's 36.5 mm, so it
 stands ~15 mm proud of the palm surface: with the 6 boxes alone, 504 of 1000 MVBB candidates
 judged free started interpenetrating in SAPIEN, nearly all through the mount link (measured on
@@ -27,7 +27,7 @@ import numpy as np
 
 from .mvbb import OrientedBox
 
-# Abduction joint origins and rpy in the palm frame (MODEL-FACTS, right hand).
+# Abduction joint origins and rpy in the palm frame (CentroEPiaggio/pisa-iit-soft-hand, soft_hand_description/model, right hand).
 _ABD = {
     "thumb": ((0.00567, 0.02962, 0.05531), (0.0, -0.38397, np.pi / 2)),
     "index": ((-0.0033, 0.0195, 0.0937), (np.pi / 2, -1.48353, np.pi / 2)),

@@ -15,7 +15,7 @@ from scipy.spatial.transform import Rotation
 
 from .database import Database, EndEffector, Grasp, ObjectRecord, Snapshot, Transition, Workspace, fill
 
-# Workspace geometry of the original dual-manipulation database (MODEL-FACTS: x 0..-1.7 m,
+# Workspace geometry of the original dual-manipulation database (CentroEPiaggio/grasp_db: x 0..-1.7 m,
 # Left y -0.6..-0.15, Shared -0.15..0.15, Right 0.15..0.6; the Vito robot faces -x).
 ORIGINAL_WORKSPACES = {
     1: ("Left", (-0.6, -0.15)),
@@ -51,7 +51,7 @@ FIG4_ADJACENCY = ((1, 2), (2, 3))
 CYLINDER_RADIUS = 0.035  # m
 CYLINDER_HEIGHT = 0.16  # m
 
-# SoftHand palm frame (MODEL-FACTS): +z along the fingers, fingers curl towards +x (palm
+# SoftHand palm frame (CentroEPiaggio/pisa-iit-soft-hand): +z along the fingers, fingers curl towards +x (palm
 # normal). The palm surface is PALM_SURFACE along +x from the palm origin (the robots helper's
 # palm box, ``softhand.GRASP_FRAME_IN_PALM``).
 PALM_SURFACE = 0.015  # m

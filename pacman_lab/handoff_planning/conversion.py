@@ -33,7 +33,7 @@ from .database import Snapshot
 from .graph import State
 from .planner import NoPathError, Plan, plan
 
-EXCHANGE_Z_HANDOFF = 0.35  # m above the table top (original planner; MODEL-FACTS)
+EXCHANGE_Z_HANDOFF = 0.35  # m above the table top (the original planner, CentroEPiaggio/planning_dm)
 FLIP = np.diag([1.0, -1.0, -1.0, 1.0])  # half turn about the object's x axis (experiment_db.FLIP)
 PLACE_LIFT = 0.08  # m, straight vertical lift before a put-down (execution.LIFT)
 EXCHANGE_Z_TABLE = 0.06  # m (original planner, object frame height of their cylinder on the table)

@@ -60,7 +60,7 @@ def _translate_z(dz: float) -> np.ndarray:
 
 # Object axis distance along the fingers from the palm origin (palm frame z) for a hand grasp.
 # builders.PALM_DEPTH (7.5 cm, "near the knuckles") puts the axis 2 cm *behind* the finger
-# bases (z 9.4-10.1 cm in MODEL-FACTS): closing fingers then meet the can with their tips
+# bases (z 9.4-10.1 cm in the SoftHand description, CentroEPiaggio/pisa-iit-soft-hand): closing fingers then meet the can with their tips
 # only and push it over. Measured with the A.1 harness (7 x 16 cm, 0.25 kg cylinder, palm
 # 5 mm off, synthesis_physics()), status at depth d:
 #   side: 7.5 ejected (tipped), 9.0 ejected, 10.5 ejected, 11.0-13.0 stable (drift 3.6-5.8
@@ -236,7 +236,7 @@ def experiment_snapshot(params: ExperimentDBParams = ExperimentDBParams(), synth
     for w, (name, yr) in WORKSPACES.items():
         s.workspaces[w] = Workspace(w, name, builders.workspace_polygon(yr, WS_X))
     s.adjacency = {(1, 2), (2, 3)}
-    # MODEL-FACTS; not re-derived (no capability map): the workspaces were placed where the IK succeeds
+    # as in the original database (CentroEPiaggio/grasp_db); not re-derived (no capability map): the workspaces were placed where the IK succeeds
     s.reachability = {TABLE: {1, 2, 3}, LEFT: {1, 2}, RIGHT: {2, 3}}
 
     if synth is None:

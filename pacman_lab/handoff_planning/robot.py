@@ -4,7 +4,7 @@ Built on :mod:`pacman_lab.robots.vito` (two LWRs + two SoftHands) and
 :mod:`pacman_lab.robots.kinematics`. End-effector ids follow Fig. 4: 1 table, 2 left hand,
 3 right hand.
 
-The work table: MODEL-FACTS puts the original's table centre near (-1.25, 0.55), which leaves
+The work table: the original database (CentroEPiaggio/grasp_db, shared_dm) puts the table centre near (-1.25, 0.55), which leaves
 the original ``Left`` workspace (y < -0.15) off the table and beyond the left arm's reach in our
 model; we centre a table of the same size (0.725 x 1.05 m, top 0.07 m above the anchor) in front
 of the robot at ``TABLE_CENTRE`` and put the three workspaces on it (:data:`WORKSPACES`).
@@ -25,12 +25,13 @@ from functools import cached_property
 import numpy as np
 
 from . import builders
+from .trajectory import densify
 
 TABLE, LEFT, RIGHT = builders.TABLE, builders.LEFT, builders.RIGHT
 SIDES = {LEFT: "left", RIGHT: "right"}
 TABLE_CENTRE = (-0.875, 0.0)  # m (ours, see module docstring)
 TABLE_THICKNESS = 0.07  # m: a block reaching down to the anchor's support
-# workspaces on our table (x from -1.05 to -0.70 m, where both arms are dexterous; y strips as in MODEL-FACTS, narrowed to the table)
+# workspaces on our table (x from -1.05 to -0.70 m, where both arms are dexterous; y strips as in CentroEPiaggio/grasp_db, narrowed to the table)
 WS_X = (-1.05, -0.70)
 IK_LIMIT_MARGIN = 0.15  # rad, preferred distance of an IK solution from every joint limit
 WORKSPACES = {1: ("Left", (-0.50, -0.15)), 2: ("Shared", (-0.15, 0.15)), 3: ("Right", (0.15, 0.50))}
@@ -221,7 +222,6 @@ class VitoPlanner:
         ``n`` IK waypoints, each seeded by the previous one and kept on its branch (no
         joint-limit preference); a jump above ``max_jump`` rad means a branch change, not a
         straight line. ``valid(q)`` rejects a waypoint; ``why`` receives the reason of a failure."""
-        from .execution import densify
 
         from scipy.spatial.transform import Rotation, Slerp
 

@@ -1,6 +1,6 @@
 """Convex decomposition (coacd) cached on disk, keyed by mesh hash and parameters.
 
-coacd costs 50-140 s per scan here at its defaults (STACK-NOTES), and the part count sets the
+coacd 1.0 costs 50-140 s per scan on a 2-core machine at its defaults, and the part count sets the
 simulation speed, so decompositions are computed once and looked up in:
 
 1. ``assets/objects/decomp/<key>.npz`` (small, committed: the scans the chapters use),
@@ -36,7 +36,7 @@ kettle   one hull   1      6.9 / 29.9 / 50.0    27.6 / 38.6  0
 
 0.2 nearly triples the cup's part count saving (32 -> 12) but its worst error (8-12 mm) is the
 size of the handle's opening, which the A.1/A.2 grasps use; 0.1 keeps every error below ~1 cm
-with 10-49 parts (STACK-NOTES: 34 parts run a hand closing at ~1,180 steps/s, the defaults'
+with 10-49 parts (SAPIEN 3.0.3 on 2 cores: 34 parts run a hand closing at ~1,180 steps/s, the defaults'
 100-180 parts at ~450). coacd's default 0.05 was not run: 50-140 s per scan unloaded and more parts.
 """
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """SAPIEN actor for a ``KitchenObject``: convex collision parts, explicit mass and inertia.
 
-Why not ``ActorBuilder``: it swallows convex-cooking errors (STACK-NOTES) and derives mass from
+Why not ``ActorBuilder``: it swallows convex-cooking errors (SAPIEN 3.0.3: a part that fails to cook is dropped without an error) and derives mass from
 part volumes, which for an open scan's decomposition is off by 2-4x. We attach one
 ``PhysxCollisionShapeConvexMesh`` per part ourselves, check that every part became a shape, and
 set the declared mass, the COM and the principal inertia (the eigen-decomposition of the 3x3

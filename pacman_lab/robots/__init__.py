@@ -1,4 +1,4 @@
-"""Robot models written from MODEL-FACTS.md: URDF helpers (``urdf``), KUKA LWR 4+ (``lwr``),
+"""Robot models written from the numbers of the consortium's public robot descriptions: URDF helpers (``urdf``), KUKA LWR 4+ (``lwr``),
 the Vito dual-arm torso (``vito``), the DLR-HIT-II hand (``dlr_hit``), the Pisa/IIT SoftHand
 (``softhand``) and Pinocchio kinematics (``kinematics``). Importing it imports neither SAPIEN
 nor Pinocchio."""

@@ -1,5 +1,5 @@
-"""A DLR-HIT-II-like hand for chapters A.3-A.4, written from MODEL-FACTS.md (RobotsLab/Golem
-numbers).
+"""A DLR-HIT-II-like hand for chapters A.3-A.4, written from the numbers of RobotsLab/Golem
+(GolemCtrlDLRHitHandII.xml, DLRHitHandII.cpp).
 
 Hand frame: y from the wrist to the knuckles, x the palm normal (the fingers curl towards +x).
 Five identical fingers (thumb included); a finger extends along its local +y and has 4 joints,
@@ -15,7 +15,7 @@ joint      axis (finger frame)    position        range
 =========  =====================  ==============  ==========================
 
 fingertip point (0, 0.025, -0.007) from the ``dist`` axis (link ``{f}_tip_link``). Finger bases
-and rotations (matrix rows, projected onto the nearest rotation) as in MODEL-FACTS.
+and rotations (matrix rows, projected onto the nearest rotation) as in RobotsLab/Golem.
 
 Coupling q_dist = q_mid (1:1). In the URDF it is a ``<mimic>`` element. In SAPIEN, the loader
 turns a mimic into a PhysX fixed tendon (``create_fixed_tendon`` on proximal -> middle -> distal

@@ -1,4 +1,4 @@
-"""KUKA LWR 4+ (7 DoF) written from MODEL-FACTS.md (CentroEPiaggio/kuka-lwr numbers).
+"""KUKA LWR 4+ (7 DoF) written from the numbers of CentroEPiaggio/kuka-lwr (lwr_description/model/kuka_lwr.urdf.xacro).
 
 Kinematics: all joint origins lie on the base z axis at the zero configuration (rpy 0), with
 offsets a1 0.11, a2 0.2005, e1 0.20, a3 0.20, a4 0.20, a5 0.19, a6 0.078 m, i.e. shoulder at

@@ -1,6 +1,6 @@
 """Pisa/IIT SoftHand: our URDF writer (right and left) and the adaptive-synergy handle.
 
-Built from the numbers in ``MODEL-FACTS.md`` (SoftHand block); no file of the consortium's
+Built from the numbers of CentroEPiaggio/pisa-iit-soft-hand (soft_hand_description/model/*.xacro); no file of the consortium's
 repositories is used. Collision geometry is primitive (boxes and spheres; PhysX primitives are
 the cheapest shapes to collide and Pinocchio's URDF parser reads them without complaint).
 
@@ -11,13 +11,13 @@ Kinematics (right hand; the left hand mirrors y and the rpy signs, and its abduc
   above the clamp); palm fixed at (0.002, +-0.00695, 0.0535) from the base frame, i.e. about
   (0.002, +-0.00695, 0.0905) from the flange.
 * Palm frame: +z along the fingers, fingers curl towards +x (palm side), thumb on +y.
-* Five fingers; abduction joint at the origins/rpy of MODEL-FACTS, axis local z (right thumb
+* Five fingers; abduction joint at the origins/rpy of that description, axis local z (right thumb
   -z). A long finger: abduction -> knuckle link -> inner, middle, outer soft-rolling (SR)
   joints; the thumb has inner and outer only. Flex axes local (0, -1, 0), links along local +x.
 * Each SR joint is two revolute joints 13 mm apart (``*_a`` on the proximal side, ``*_b``
   distal), each with half the range (0..45 deg) and the same synergy multiplier; the short link
   between them is the "virtual link" of A.1 Fig. 5; 9 mm more to the next pair (pitch 22 mm).
-  The knuckle-to-inner offset (17 mm, half the 34 mm knuckle) is our estimate: MODEL-FACTS
+  The knuckle-to-inner offset (17 mm, half the 34 mm knuckle) is our estimate: the description
   gives the knuckle's size but not that offset.
 * 19 primary joints (5 abduction + 14 flex) -> 33 finger joints in the articulation.
   ``sr_joints="single"`` (``SoftHand``, the URDF writers) makes each SR joint one revolute
@@ -28,7 +28,7 @@ Kinematics (right hand; the left hand mirrors y and the rpy signs, and its abduc
 
 Actuation (A.1 eq. 1-2)
 -----------------------
-``s = R q`` (eq. 1) and ``tau = R^T eta - E q`` (eq. 2; the paper's ``K_q`` is MODEL-FACTS'
+``s = R q`` (eq. 1) and ``tau = R^T eta - E q`` (eq. 2; the paper's ``K_q`` is the description's
 elasticity ``E``), with ``q`` the 19 primary angles, ``R`` the 1 x 19 adaptive synergy matrix
 and ``eta`` the motor torque expressed at the synergy coordinate (Nm; the 4.5 actuator
 reduction is already inside it).
@@ -81,7 +81,7 @@ __all__ = [
 
 FINGERS = ("thumb", "index", "middle", "ring", "little")
 
-# --- numbers from MODEL-FACTS (SoftHand block) ---------------------------------------------
+# --- numbers from CentroEPiaggio/pisa-iit-soft-hand (soft_hand_description/model) ---------------------------------------------
 _ABD_ORIGIN = {  # right hand, in the palm frame
     "thumb": ((0.00567, 0.02962, 0.05531), (0.0, -0.38397, np.pi / 2)),
     "index": ((-0.0033, 0.0195, 0.0937), (np.pi / 2, -1.48353, np.pi / 2)),
@@ -101,7 +101,7 @@ _FINGER_W = 0.014  # m (width along the flex axis)
 _PHALANX_T = 0.0185  # m (thickness, palm-normal direction of the finger)
 _TIP_LEN = 0.032
 _M_PALM, _M_KNUCKLE, _M_PHALANX, _M_TIP = 0.228, 0.009, 0.005, 0.010
-_M_MOUNT = 0.12  # kg, coupler + clamp + base (not in MODEL-FACTS; brings the hand to ~0.5 kg)
+_M_MOUNT = 0.12  # kg, coupler + clamp + base (not in the description; brings the hand to ~0.5 kg)
 _PALM_BOX = (0.0365, 0.0911, 0.0848)
 _PALM_BOX_CENTRE = (-0.0033, 0.0, 0.0455)  # finger axes lie at x = -0.0033
 _GRASP_Z = 0.08  # m, palm contact frame height: near the knuckles, where the fingers wrap an object

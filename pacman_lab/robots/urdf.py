@@ -1,7 +1,8 @@
 """Small helpers to write and check URDF XML with primitive collision shapes.
 
 Every robot of pacman-lab (LWR 4+, Vito, DLR-HIT-II, SoftHand) is written by Python code from
-the numbers in ``MODEL-FACTS.md`` rather than copied from the consortium's xacro files. The
+the numbers of the consortium's public descriptions (CentroEPiaggio/kuka-lwr, vito-robot,
+pisa-iit-soft-hand; RobotsLab/Golem for the DLR-HIT II) rather than copied from the consortium's xacro files. The
 helpers here keep that code short and the output deterministic (numbers are written with
 ``repr(float)``, i.e. the shortest string that round-trips, so the same inputs give the same
 bytes).

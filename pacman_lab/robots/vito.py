@@ -1,4 +1,4 @@
-"""A Vito-like dual-arm robot: torso, two KUKA LWR 4+ and two Pisa/IIT SoftHands (MODEL-FACTS.md,
+"""A Vito-like dual-arm robot: torso, two KUKA LWR 4+ and two Pisa/IIT SoftHands (CentroEPiaggio/vito-robot, vito_description/robot/vito.urdf.xacro,
 CentroEPiaggio/vito-robot numbers), plus its work table. Used by A.6 (hand-off planning).
 
 Frames. The root link ``vito_anchor`` sits on the tabletop the robot stands on; the robot faces

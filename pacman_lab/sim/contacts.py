@@ -1,8 +1,8 @@
-"""Cheap contact and body-state queries on a headless SAPIEN scene (issue 2 Sec. 5).
+"""Cheap contact and body-state queries on a headless SAPIEN scene.
 
 ``scene.get_contacts()`` lists every shape pair within the contact offset, near misses with
 zero impulse included; Python-side processing of a few hundred points costs about a
-millisecond (STACK-NOTES), more than a physics step of a small scene. So: query only when a
+millisecond (SAPIEN 3.0.3, 2-core machine), more than a physics step of a small scene. So: query only when a
 trial needs it (the A.1 trial queries once, at the end), keep the filtering to one pass over
 the pairs, and select bodies by entity name (PhysX component wrappers are not guaranteed to be
 the same Python objects between calls; names are).

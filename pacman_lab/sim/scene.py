@@ -1,4 +1,4 @@
-"""Headless SAPIEN scene factory and URDF loading (issue 2, section 5).
+"""Headless SAPIEN scene factory and URDF loading.
 
 Only the PhysX CPU system is created: there is no render device on the target machines, so
 ``sapien.Scene()`` (which adds a render system) fails, and so does loading a URDF with

@@ -17,6 +17,8 @@ from dataclasses import dataclass, field, asdict
 
 import numpy as np
 
+from ._cbuild import compile_c
+
 
 @dataclass(frozen=True)
 class HandProblem:
@@ -287,7 +289,6 @@ _SINGLE_BUFS = {}
 
 def _clearance_c():
     if not _CLEARANCE_FN:
-        from .equilibrium import compile_c
         lib = compile_c(_CLEARANCE_SRC, "clearance")
         _CLEARANCE_FN.append(None if lib is None else lib.clearance)
     return _CLEARANCE_FN[0]
