@@ -68,3 +68,111 @@ def test_meshcat_viewer_is_shared(built):
     for page in html_dir.glob("*.html"):
         text = page.read_text()
         assert head not in text and html.escape(head, quote=True) not in text, f"{page.name} embeds the viewer script"
+
+
+# --------------------------------------------------------------------------- in a real browser
+# Headless Chromium through Selenium: pages, figures, typeset maths and 3-D scenes as a reader
+# sees them. CI installs Chromium (.ci/run) and sets PACMAN_LAB_REQUIRE_BROWSER=1, so there a
+# missing browser fails; elsewhere these tests skip and say why.
+CHROMIUM, CHROMEDRIVER = "/usr/bin/chromium", "/usr/bin/chromedriver"
+CHROMIUM_FLAGS = ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+                  "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                  "--no-first-run", "--disable-quic", "--enable-unsafe-swiftshader",
+                  "--use-angle=swiftshader", "--window-size=1280,1000")
+
+
+@pytest.fixture(scope="module")
+def browser():
+    missing = [p for p in (CHROMIUM, CHROMEDRIVER) if not Path(p).exists()]
+    try:
+        from selenium import webdriver
+        from selenium.webdriver.chrome.options import Options
+        from selenium.webdriver.chrome.service import Service
+    except ImportError:
+        missing.append("the selenium package")
+    if missing:
+        why = "no " + ", ".join(missing) + " (apt-get install chromium chromium-driver)"
+        if os.environ.get("PACMAN_LAB_REQUIRE_BROWSER") == "1":
+            pytest.fail(why)
+        pytest.skip(why)
+    opts = Options()
+    opts.binary_location = CHROMIUM
+    for flag in CHROMIUM_FLAGS:
+        opts.add_argument(flag)
+    opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=opts)
+    driver.set_page_load_timeout(120)
+    yield driver
+    driver.quit()
+
+
+def _open(browser, page: Path) -> None:
+    import time
+
+    browser.get_log("browser")  # drop what earlier pages logged
+    browser.get(page.resolve().as_uri())
+    for _ in range(100):  # until the images are in and MathJax has typeset the page
+        state = browser.execute_script(
+            "return [document.readyState, Array.from(document.images).every(i => i.complete),"
+            " document.querySelectorAll('.math').length, document.querySelectorAll('mjx-container').length]")
+        if state[0] == "complete" and state[1] and (state[2] == 0 or state[3] > 0):
+            return
+        time.sleep(0.1)
+
+
+# pydata-sphinx-theme logs this on a reader's first visit (no colour mode stored yet) and falls back
+# to "auto": the page is as intended, so it is not counted as an error
+_THEME_FIRST_VISIT = "Got invalid theme mode: . Resetting to auto."
+
+
+def _severe(browser) -> list[str]:
+    return [e["message"] for e in browser.get_log("browser")
+            if e["level"] == "SEVERE" and _THEME_FIRST_VISIT not in e["message"]]
+
+
+@pytest.mark.parametrize("page", ["index", "00_models"] + [Path(c.notebook).stem for c in CHAPTERS])
+def test_page_reads_in_a_browser(built, browser, page):
+    """Every figure loads (a broken image has no width), the maths is typeset by the offline
+    MathJax, and the page logs no error."""
+    html_dir, _ = built
+    _open(browser, html_dir / f"{page}.html")
+    broken = browser.execute_script(
+        "return Array.from(document.images).filter(i => !(i.naturalWidth > 0)).map(i => i.src)")
+    assert broken == [], f"{page}.html: images that do not load: {broken}"
+    n_math, n_typeset = browser.execute_script(
+        "return [document.querySelectorAll('.math').length, document.querySelectorAll('mjx-container').length]")
+    assert n_math == 0 or n_typeset > 0, f"{page}.html: {n_math} formulas, none typeset by MathJax"
+    assert _severe(browser) == [], f"{page}.html logged errors"
+
+
+@pytest.mark.parametrize("page", ["00_models"] + [Path(c.notebook).stem for c in CHAPTERS if c.name in MESHCAT_CHAPTERS])
+def test_3d_scene_renders_in_a_browser(built, browser, page):
+    """The page's first meshcat scene draws into a WebGL canvas: its picture is not blank."""
+    import io
+    import time
+
+    from PIL import Image
+
+    html_dir, _ = built
+    _open(browser, html_dir / f"{page}.html")
+    frames = [f for f in browser.find_elements("css selector", "iframe")
+              if "data-pacman-meshcat-viewer" in (f.get_attribute("srcdoc") or "")]
+    assert frames, f"{page}.html: no meshcat scene on the page"
+    browser.execute_script("arguments[0].scrollIntoView()", frames[0])
+    browser.switch_to.frame(frames[0])
+    try:
+        for _ in range(100):
+            if browser.execute_script("return !!document.querySelector('canvas')"):
+                break
+            time.sleep(0.1)
+        webgl = browser.execute_script(
+            "const c = document.querySelector('canvas');"
+            " return c ? !!(c.getContext('webgl2') || c.getContext('webgl')) : null")
+    finally:
+        browser.switch_to.default_content()
+    assert webgl, f"{page}.html: the scene has no WebGL canvas"
+    time.sleep(1.0)  # a few animation frames
+    shot = Image.open(io.BytesIO(frames[0].screenshot_as_png)).convert("RGB")
+    colours = len(shot.getcolors(maxcolors=1 << 24))
+    assert colours > 20, f"{page}.html: the scene's picture has {colours} colours (blank?)"
+    assert _severe(browser) == [], f"{page}.html: the scene logged errors"
