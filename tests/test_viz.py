@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import base64
 import re
+import os
 import shutil
 import subprocess
 
@@ -133,8 +134,17 @@ def _browser():
     return None
 
 
-@pytest.mark.skipif(_browser() is None, reason="no headless Chromium installed")
+def _no_browser(why: str):
+    """Skip where a user's machine lacks what the test needs; fail in CI, which installs Chromium
+    and sets PACMAN_LAB_REQUIRE_BROWSER=1 (.ci/run)."""
+    if os.environ.get("PACMAN_LAB_REQUIRE_BROWSER") == "1":
+        pytest.fail(why)
+    pytest.skip(why)
+
+
 def test_headless_browser_renders_offline(tmp_path):
+    if _browser() is None:
+        _no_browser("no headless Chromium installed (apt-get install chromium)")
     s = StaticScene()
     box = trimesh.creation.box((0.4, 0.4, 0.4))
     s.add_mesh("box", box.vertices, box.faces, color=(0.9, 0.1, 0.1))
@@ -147,9 +157,9 @@ def test_headless_browser_renders_offline(tmp_path):
     try:
         subprocess.run(cmd, check=False, capture_output=True, timeout=30)
     except subprocess.TimeoutExpired:
-        pytest.skip("the browser took longer than 30 s (a loaded machine)")
+        _no_browser("the browser took longer than 30 s (a loaded machine)")
     if not png.exists():
-        pytest.skip("the browser produced no screenshot (no WebGL here)")
+        _no_browser("the browser produced no screenshot (no WebGL here)")
     import matplotlib.image as mpimg
 
     img = mpimg.imread(png)[..., :3]

@@ -143,6 +143,18 @@ def test_page_reads_in_a_browser(built, browser, page):
         "return [document.querySelectorAll('.math').length, document.querySelectorAll('mjx-container').length]")
     assert n_math == 0 or n_typeset > 0, f"{page}.html: {n_math} formulas, none typeset by MathJax"
     assert _severe(browser) == [], f"{page}.html logged errors"
+    # internal links: every link to a file of the book names a file that is there
+    links = browser.execute_script(
+        "return Array.from(document.querySelectorAll('a[href]')).map(a => a.href)"
+        ".filter(h => h.startsWith('file:'))")
+    from urllib.parse import unquote, urlparse
+
+    dead = sorted({h for h in links if not Path(unquote(urlparse(h).path)).exists()})
+    assert dead == [], f"{page}.html: links to missing files: {dead}"
+    # a picture of the page for a reader of the CI log: build/book-*/screenshots/<page>.png
+    shots = html_dir.parent / "screenshots"
+    shots.mkdir(exist_ok=True)
+    browser.save_screenshot(str(shots / f"{page}.png"))
 
 
 @pytest.mark.parametrize("page", ["00_models"] + [Path(c.notebook).stem for c in CHAPTERS if c.name in MESHCAT_CHAPTERS])
