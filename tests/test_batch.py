@@ -169,3 +169,37 @@ def test_killed_run_resumes_every_key_exactly_once(tmp_path):
     # only trials in flight at the kill (at most 2 workers) may have run twice
     assert len(ran) - len(set(ran)) <= 2 and set(ran) == set(keys)
     assert all(r["status"] == "ok" and r["metrics"]["y"] == r["inputs"]["x"] ** 2 for r in _lines(cache))
+
+
+def slow_trial(inp: dict) -> dict:
+    time.sleep(0.2 if inp["x"] < 2 else 60)  # 2 and 3 are in flight when Ctrl-C comes
+    return {"metrics": {"y": inp["x"]}}
+
+
+def test_ctrl_c_stops_the_pool_and_keeps_finished_trials(tmp_path):
+    """SIGINT to this process mid-batch: KeyboardInterrupt at once (the trials in flight are not
+    waited for), no worker left, whole lines only, and the rest runs on resume."""
+    import multiprocessing
+    import threading
+
+    cache = tmp_path / "int.jsonl"
+    sent = []
+    before = set(multiprocessing.active_children())  # children of earlier tests are not ours
+
+    def interrupt_after_two_records():
+        t0 = time.time()
+        while time.time() - t0 < 120:
+            if cache.exists() and len(cache.read_text().splitlines()) >= 2:
+                break
+            time.sleep(0.02)
+        time.sleep(0.5)  # trials 2 and 3 are running
+        sent.append(time.time())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    threading.Thread(target=interrupt_after_two_records, daemon=True).start()
+    with pytest.raises(KeyboardInterrupt):
+        run_batch(slow_trial, [{"x": i} for i in range(6)], cache, workers=2, progress=False)
+    assert time.time() - sent[0] < 20  # not the 60 s of the trials in flight
+    assert set(multiprocessing.active_children()) - before == set()  # the workers were stopped, not left running
+    assert sorted(load_records(cache)) == sorted(default_key({"x": i}) for i in range(2))
+    assert cache.read_bytes().endswith(b"\n")

@@ -1,4 +1,4 @@
-"""The PaCMan Object Database: where the scans are, sha256 checks, download, STL loading.
+"""The PaCMan Object Database: where the scans are, sha256 checks, download, mesh loading (STL, OBJ, PLY).
 
 Search order for a scan (issue 2, Sec. 3), first hit wins:
 
@@ -26,7 +26,7 @@ import numpy as np
 
 __all__ = [
     "COMMIT", "UPSTREAM_URL", "MANIFEST", "ScanEntry", "find_scan", "download_scan",
-    "sha256_file", "read_stl", "check_mesh_arrays", "ObjectDataError",
+    "sha256_file", "read_stl", "read_mesh", "MESH_FORMATS", "check_mesh_arrays", "ObjectDataError",
 ]
 
 #: The upstream commit our MANIFEST hashes belong to (also the shared copy's SOURCE.md).
@@ -199,14 +199,82 @@ def check_mesh_arrays(vertices: np.ndarray, faces: np.ndarray, name: str) -> Non
         raise ObjectDataError(f"mesh {name} has zero volume: its vertices span only {rank} dimensions")
 
 
+#: Mesh formats :func:`read_mesh` loads, by file suffix.
+MESH_FORMATS = {".stl": "STL", ".obj": "OBJ", ".ply": "PLY"}
+
+
+def _sniff(data: bytes) -> str | None:
+    """The format a file's first bytes announce, when they announce one (PLY has a magic word;
+    OBJ lines start with v/vn/f/#), so a mislabelled file is named for what it is."""
+    if data[:4] in (b"ply\n", b"ply\r"):
+        return "PLY"
+    head = data[:512].lstrip()
+    if head[:2] in (b"v ", b"# ", b"o ", b"g ") and b"\nf " in data[:1 << 16]:
+        return "OBJ"
+    return None
+
+
+def read_mesh(path: Path):
+    """Load an STL, OBJ or PLY file as a ``trimesh.Trimesh`` with errors naming the file and its
+    format (missing, unsupported suffix, corrupt, NaN, no faces, flat)."""
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"mesh file not found: {path}")
+    fmt = MESH_FORMATS.get(path.suffix.lower())
+    if fmt is None:
+        cloud = path.suffix.lower() in (".pcd", ".xyz")
+        hint = "; a point cloud has no surface: load the mesh beside it" if cloud else ""
+        raise ObjectDataError(f"unsupported mesh format {path.suffix or '(no suffix)'!r} for {path}: "
+                              f"use {', '.join(MESH_FORMATS.values())}{hint}")
+    if fmt == "STL":
+        return read_stl(path)
+    import trimesh
+
+    data = path.read_bytes()
+    sniffed = _sniff(data)
+    if sniffed is not None and sniffed != fmt:
+        raise ObjectDataError(f"corrupt {fmt} {path}: the file is a {sniffed} file (rename it to "
+                              f"{path.stem}.{sniffed.lower()})")
+    try:
+        mesh = trimesh.load(path, file_type=fmt.lower(), force="mesh", process=False)
+        verts = np.asarray(mesh.vertices, dtype=float)
+        faces = np.asarray(mesh.faces, dtype=np.int64)
+    except Exception as exc:
+        raise ObjectDataError(f"corrupt {fmt} {path}: {type(exc).__name__}: {exc}") from exc
+    if len(faces) == 0:
+        raise ObjectDataError(f"corrupt {fmt} {path}: no triangles read; a point cloud or not a mesh file")
+    if np.isfinite(verts).all():  # merge coincident vertices as for STL: the same mesh in any format
+        verts, inv = np.unique(verts, axis=0, return_inverse=True)
+        faces = inv.reshape(-1)[faces]
+    return _checked(verts, faces, path)
+
+
+def _checked(verts: np.ndarray, faces: np.ndarray, path: Path):
+    import trimesh
+
+    bad = int((~np.isfinite(verts)).any(axis=1).sum())
+    if bad:
+        raise ObjectDataError(f"mesh {path} has {bad} vertices with NaN or infinite coordinates")
+    faces = faces[(faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 0] != faces[:, 2])]
+    check_mesh_arrays(verts, faces, str(path))
+    return trimesh.Trimesh(verts, faces, process=False)
+
+
 def read_stl(path: Path):
-    """Load an STL file as a ``trimesh.Trimesh`` with clear errors (missing, corrupt, NaN, flat)."""
+    """Load an STL file as a ``trimesh.Trimesh`` with clear errors (missing, corrupt, NaN, flat).
+
+    Binary STL is read with numpy (~100x faster than trimesh on the 15k-face scans); corners are
+    merged exactly (``np.unique``): the mesh the committed decompositions were computed from."""
     import trimesh
 
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"mesh file not found: {path}")
     data = path.read_bytes()
+    sniffed = _sniff(data)
+    if sniffed is not None:
+        raise ObjectDataError(f"corrupt STL {path}: the file is a {sniffed} file (rename it to "
+                              f"{path.stem}.{sniffed.lower()})")
     is_ascii = data[:5].lower() == b"solid" and b"facet" in data[:2048]
     if not is_ascii:
         if len(data) < 84:
@@ -220,7 +288,7 @@ def read_stl(path: Path):
         if is_ascii:
             mesh = trimesh.load(path, file_type="stl", force="mesh", process=False)
             tri = np.asarray(mesh.triangles)
-        else:  # binary: 50-byte records (normal, 3 vertices, attribute); numpy is ~100x faster
+        else:  # binary: 50-byte records (normal, 3 vertices, attribute)
             rec = np.dtype([("n", "<f4", 3), ("v", "<f4", (3, 3)), ("a", "<u2")])
             tri = np.frombuffer(data, dtype=rec, count=n, offset=84)["v"].astype(float)
     except Exception as exc:
@@ -231,7 +299,4 @@ def read_stl(path: Path):
         raise ObjectDataError(f"mesh {path} has {bad} vertices with NaN or infinite coordinates")
     # merge coincident corners (STL stores each triangle's corners separately)
     verts, inv = np.unique(flat, axis=0, return_inverse=True)
-    faces = inv.reshape(-1, 3)
-    faces = faces[(faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 0] != faces[:, 2])]
-    check_mesh_arrays(verts, faces, str(path))
-    return trimesh.Trimesh(verts, faces, process=False)
+    return _checked(verts, inv.reshape(-1, 3), path)

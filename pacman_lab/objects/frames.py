@@ -24,6 +24,17 @@ How we find it (all on the vertices, metres):
    a mug or pan, the spout of the kettle. Otherwise (plates, bowls) x is the major principal
    axis of the centred xy vertices, its sign chosen by positive third moment, so
    the frame is still deterministic.
+
+**How sure we are.** A scan that barely covers its base can make a wall or a rim the largest
+hull face, and a mug comes out lying on its side. Two numbers go with every frame: the
+``support_ratio``, the area of the support polygon (convex hull of the vertices within
+:data:`SUPPORT_TOL` of the base plane) over the footprint (convex hull of all vertices projected
+on it), and ``base_tilt_deg``, the angle between the chosen base normal and the hint.
+:meth:`ObjectFrame.problem` names what is poor (support ratio below :data:`MIN_SUPPORT_RATIO`,
+tilt above :data:`MAX_TILT_DEG`); the loaders issue it as a :class:`BaseFrameWarning`. On the 36
+database scans (y down hint, the kettle -z) the ratio is 0.26-0.99 for the four the chapters use,
+0.03 and 0.07 for the two big pans whose bottoms are scanned in part; three (a lid, a palette and
+a spoon) come out 48-79 deg from the hint.
 """
 from __future__ import annotations
 
@@ -31,7 +42,21 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["ObjectFrame", "find_object_frame"]
+__all__ = ["ObjectFrame", "find_object_frame", "BaseFrameWarning", "SUPPORT_TOL", "MIN_SUPPORT_RATIO",
+           "MAX_TILT_DEG"]
+
+#: Vertices within this height (m) of the base plane touch the table: about the scans' noise
+#: and the 2 mm voxel pitch of the volume check.
+SUPPORT_TOL = 0.002
+#: A support polygon below this share of the footprint is reported as poor.
+MIN_SUPPORT_RATIO = 0.1
+#: A base normal further than this from the hint is reported (the plate's scan is 21 deg off, the
+#: kettle's 28 deg: the hint is nominal).
+MAX_TILT_DEG = 45.0
+
+
+class BaseFrameWarning(UserWarning):
+    """The base found on a scan is poorly supported or far from the hint: the frame may be wrong."""
 
 
 @dataclass(frozen=True)
@@ -43,6 +68,25 @@ class ObjectFrame:
     feature_protrusion: float  # protrusion beyond the body radius / body radius
     body_radius: float  # median r_max (m)
     base_tilt_deg: float  # angle between the base normal and the down hint
+    support_area: float = float("nan")  # m^2: hull of the vertices within SUPPORT_TOL of z = 0
+    footprint_area: float = float("nan")  # m^2: hull of all vertices projected on the base plane
+
+    @property
+    def support_ratio(self) -> float:
+        """Support polygon / footprint (1: a flat base as wide as the object; see the module docstring)."""
+        if not self.footprint_area > 0:  # NaN: not measured (a frame built by hand)
+            return float("nan") if np.isnan(self.footprint_area) else 0.0
+        return self.support_area / self.footprint_area
+
+    def problem(self) -> str | None:
+        """What makes this frame doubtful, or None."""
+        issues = []
+        if self.support_ratio < MIN_SUPPORT_RATIO:
+            issues.append(f"support polygon {self.support_area * 1e4:.1f} cm^2 is {self.support_ratio:.0%} of the "
+                          f"{self.footprint_area * 1e4:.1f} cm^2 footprint (< {MIN_SUPPORT_RATIO:.0%})")
+        if self.base_tilt_deg > MAX_TILT_DEG:
+            issues.append(f"base normal {self.base_tilt_deg:.0f} deg from the down hint (> {MAX_TILT_DEG:.0f} deg)")
+        return "; ".join(issues) or None
 
 
 def _orthonormal_from_z(z: np.ndarray) -> np.ndarray:
@@ -113,8 +157,11 @@ def find_object_frame(
     from scipy.spatial import ConvexHull
 
     v = np.asarray(vertices, dtype=float)
-    hint = np.asarray(down_hint, dtype=float)
-    hint /= np.linalg.norm(hint)
+    if v.ndim != 2 or v.shape[1] != 3 or len(v) < 4:
+        raise ValueError(f"find_object_frame: need an (N, 3) array of N >= 4 vertices, got shape {v.shape}")
+    if not np.isfinite(v).all():
+        raise ValueError(f"find_object_frame: {int((~np.isfinite(v)).any(axis=1).sum())} vertices are NaN or infinite")
+    hint = _check_hint(down_hint)
     hull = ConvexHull(v)
     eq = hull.equations  # outward unit normals n and offsets: n.x + d <= 0 inside
     tri = v[hull.simplices]
@@ -165,4 +212,32 @@ def find_object_frame(
     T[:3, :3] = R.T
     T[:3, 3] = -R.T @ origin
     return ObjectFrame(T=T, feature=feature, feature_protrusion=rel, body_radius=body,
-                       base_tilt_deg=tilt)
+                       base_tilt_deg=tilt, **_support(p, z0))
+
+
+def _check_hint(down_hint) -> np.ndarray:
+    try:
+        hint = np.asarray(down_hint, dtype=float).reshape(3)
+    except (TypeError, ValueError):
+        raise ValueError(f"down_hint must be a 3-vector, got {down_hint!r}") from None
+    n = np.linalg.norm(hint)
+    if not np.isfinite(n) or n == 0:
+        raise ValueError(f"down_hint must be a finite non-zero 3-vector, got {down_hint!r}")
+    return hint / n
+
+
+def _hull_area(xy: np.ndarray) -> float:
+    from scipy.spatial import ConvexHull, QhullError
+
+    if len(xy) < 3:
+        return 0.0
+    try:
+        return float(ConvexHull(xy).volume)  # 2-D hull: volume is the area
+    except QhullError:  # collinear points: a line contact
+        return 0.0
+
+
+def _support(p: np.ndarray, z0: float) -> dict:
+    """Support polygon and footprint areas, ``p`` in the provisional frame (z up)."""
+    low = p[p[:, 2] - z0 < SUPPORT_TOL, :2]
+    return {"support_area": _hull_area(low), "footprint_area": _hull_area(p[:, :2])}

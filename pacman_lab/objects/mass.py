@@ -14,7 +14,8 @@ The volume reported for scans is the voxel-filled volume (surface voxels at ``pi
 cavities they enclose, scipy's binary hole filling); it closes holes smaller than a voxel and
 leaves open cavities (a mug's inside) empty, which is what a collision-volume check needs.
 
-Declared masses (plausible empty kitchenware, kg): see ``catalog.DECLARED_MASS``.
+Declared masses (plausible empty kitchenware, kg) and the areal densities used for scans without
+one: see ``catalog``.
 """
 from __future__ import annotations
 
@@ -22,7 +23,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["MassProperties", "shell_mass_properties", "solid_mass_properties", "voxel_volume"]
+__all__ = ["MassProperties", "shell_mass_properties", "solid_mass_properties", "voxel_volume", "check_mass",
+           "MAX_VOXELS"]
+
+#: The voxel fill allocates one byte per cell (and scipy a few more): 2e8 cells is ~1 GB at most.
+#: A 30 cm object at 2 mm needs 3.4e6; a wrong unit (a millimetre scan read as metres) needs 1e15.
+MAX_VOXELS = 200_000_000
+
+
+def check_mass(mass, what: str) -> float:
+    """``mass`` as a float if it is a finite positive number, else a ValueError naming ``what``."""
+    try:
+        m = float(mass)
+    except (TypeError, ValueError):
+        raise ValueError(f"mass of {what} must be a positive number in kg, got {mass!r}") from None
+    if not np.isfinite(m) or m <= 0:
+        raise ValueError(f"mass of {what} must be a positive number in kg, got {mass!r}")
+    return m
 
 
 @dataclass(frozen=True)
@@ -46,6 +63,7 @@ def _about_com(mass: float, second: np.ndarray, com: np.ndarray) -> np.ndarray:
 
 def shell_mass_properties(vertices: np.ndarray, faces: np.ndarray, mass: float) -> MassProperties:
     """Thin-shell mass properties of a (possibly open) triangle mesh."""
+    mass = check_mass(mass, "the shell")
     tri = np.asarray(vertices, float)[np.asarray(faces)]
     A = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
     total = A.sum()
@@ -62,6 +80,9 @@ def shell_mass_properties(vertices: np.ndarray, faces: np.ndarray, mass: float) 
 
 def solid_mass_properties(parts: list, mass: float) -> MassProperties:
     """Uniform-density mass properties of a union of closed convex parts (no overlaps assumed)."""
+    mass = check_mass(mass, "the solid")
+    if not parts:
+        raise ValueError("solid_mass_properties: no parts")
     vols = np.array([p.volume for p in parts])
     if (vols <= 0).any():
         raise ValueError("solid_mass_properties: a part has non-positive volume (not closed or inverted)")
@@ -85,6 +106,13 @@ def voxel_volume(mesh, pitch: float = 0.002, seed: int = 0) -> float:
     """
     from scipy import ndimage
 
+    if not (isinstance(pitch, (int, float, np.floating)) and np.isfinite(pitch) and pitch > 0):
+        raise ValueError(f"voxel_volume: pitch must be a positive length in m, got {pitch!r}")
+    cells = np.prod(np.ceil(np.asarray(mesh.extents, dtype=float) / pitch) + 3)
+    if not np.isfinite(cells) or cells > MAX_VOXELS:
+        ext = " x ".join(f"{e:.3g}" for e in mesh.extents)
+        raise ValueError(f"voxel_volume: a {ext} m mesh at pitch {pitch:g} m needs {cells:.3g} voxels "
+                         f"(limit {MAX_VOXELS:.0e}); is the mesh in metres?")
     n = int(16 * mesh.area / pitch**2) + 1000
     rng = np.random.default_rng(seed)
     tri = np.asarray(mesh.triangles)

@@ -168,4 +168,6 @@ BUILDERS = {"cylinder": cylinder, "cup": cup, "pot": pot, "colander": colander, 
 
 def build(name: str) -> list:
     """Convex parts of a procedural object by name (see :data:`BUILDERS`)."""
+    if name not in BUILDERS:
+        raise ValueError(f"unknown procedural object {name!r}; known: {', '.join(BUILDERS)}")
     return BUILDERS[name]()

@@ -17,6 +17,10 @@ Record layout (one line of ``cache_path``)::
 
 ``trial_fn`` returns a dict; its ``"outcome"`` entry (default ``None``) and ``"metrics"`` entry
 are stored as such; any other entries are merged into ``metrics``.
+
+A line of the cache that is not such a record (cut off by a kill, garbage, valid JSON lacking a
+field) is never used: a :class:`TrialCacheWarning` names the file and the line, says its trial
+will be rerun, and ``run_batch`` moves the line to ``<cache>.rejected`` so it is reported once.
 """
 from __future__ import annotations
 
@@ -25,22 +29,35 @@ import hashlib
 import json
 import math
 import multiprocessing as mp
+import numbers
 import os
 import time
 import traceback
+import warnings
 from collections import deque
 from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
-__all__ = ["run_batch", "default_key", "load_records", "check_finite", "map_in_processes"]
+__all__ = ["run_batch", "default_key", "load_records", "check_finite", "map_in_processes", "TrialCacheWarning",
+           "RECORD_FIELDS"]
 
 #: Values beyond this magnitude mark a trial as unstable (PhysX blow-ups give ~1e8..1e30).
 DEFAULT_MAX_ABS = 1e6
 
+#: Every record has these fields (see the module docstring).
+RECORD_FIELDS = ("key", "inputs", "outcome", "metrics", "status", "reason", "duration")
+
+
+class TrialCacheWarning(UserWarning):
+    """A line of a trial cache was skipped (cut off, garbage or incomplete): its trial is rerun."""
+
 
 def _jsonable(x: Any) -> Any:
-    """Convert numpy scalars/arrays, tuples and paths into plain JSON types."""
+    """Convert numpy scalars/arrays, tuples and paths into plain JSON types.
+
+    Not ``core.report.to_jsonable``: that one turns NaN and inf into None, which would hide a
+    blown-up trial from :func:`check_finite` and change a trial's key; here they stay numbers."""
     try:
         import numpy as np
     except ImportError:  # pragma: no cover - numpy is a dependency
@@ -132,34 +149,86 @@ def _execute(trial_fn: Callable[[dict], dict], key: str, inputs: dict, max_abs: 
     }
 
 
+def _record_problem(rec: Any) -> str | None:
+    """Why a parsed line is not a usable record, or None."""
+    if not isinstance(rec, dict):
+        return f"a JSON {type(rec).__name__}, not a record"
+    missing = [f for f in RECORD_FIELDS if f not in rec]
+    if missing:
+        return f"record lacks {', '.join(missing)}"
+    for f, typ in (("key", str), ("inputs", dict), ("metrics", dict)):
+        if not isinstance(rec[f], typ):
+            return f"record field {f!r} is a {type(rec[f]).__name__}, not a {typ.__name__}"
+    if rec["status"] not in ("ok", "failed"):
+        return f"record status {rec['status']!r} is neither 'ok' nor 'failed'"
+    return None
+
+
+def _warn_skipped(cache_path: Path, skipped: list[tuple[int, str]], moved_to: Path | None) -> None:
+    where = f"; moved to {moved_to}" if moved_to is not None else ""
+    for n, why in skipped[:10]:
+        warnings.warn(f"trial cache {cache_path}: line {n} skipped ({why}){where}; its trial will be rerun",
+                      TrialCacheWarning, stacklevel=3)
+    if len(skipped) > 10:
+        warnings.warn(f"trial cache {cache_path}: {len(skipped) - 10} more bad lines skipped (lines "
+                      f"{', '.join(str(n) for n, _ in skipped[10:20])}{', ...' if len(skipped) > 20 else ''}){where}; "
+                      "their trials will be rerun", TrialCacheWarning, stacklevel=3)
+
+
 def load_records(cache_path: Path, repair: bool = False) -> dict[str, dict]:
     """Finished records by key from a cache file (the last record of a key wins: with
     ``retry_failed`` a re-run supersedes a failed record).
 
-    A killed run can leave a truncated last line: it is ignored, and with ``repair=True`` cut
-    off so that the next append starts on a fresh line.
+    A line that is not a record (a truncated last line of a killed run, garbage, a record lacking
+    a field) is skipped with a :class:`TrialCacheWarning` naming the file and the line. With
+    ``repair=True`` the bad lines are moved out of the cache into ``<cache>.rejected`` (kept, not
+    lost), so that the next append starts on a fresh line and the warning is given once.
     """
     cache_path = Path(cache_path)
     records: dict[str, dict] = {}
     if not cache_path.exists():
         return records
+    if cache_path.is_dir():
+        raise IsADirectoryError(f"trial cache {cache_path} is a directory, not a JSON-lines file")
     data = cache_path.read_bytes()
-    if repair and data and not data.endswith(b"\n"):
-        cut = data.rfind(b"\n") + 1
-        with open(cache_path, "r+b") as f:
-            f.truncate(cut)
-            f.flush()
-            os.fsync(f.fileno())
-        data = data[:cut]
-    for line in data.splitlines():
+    lines = data.split(b"\n")
+    cut_tail = bool(data) and not data.endswith(b"\n")
+    skipped: list[tuple[int, str]] = []
+    good: list[bytes] = []
+    for n, line in enumerate(lines, start=1):
         if not line.strip():
             continue
         try:
-            rec = json.loads(line)
-        except json.JSONDecodeError:
-            continue  # truncated line of a killed run
-        if isinstance(rec, dict) and "key" in rec:
-            records[str(rec["key"])] = rec
+            rec = json.loads(line.decode("utf-8"))
+            why = _record_problem(rec)
+        except UnicodeDecodeError as exc:
+            rec, why = None, f"not UTF-8 text: {exc.reason} at byte {exc.start}"
+        except json.JSONDecodeError as exc:
+            rec, why = None, f"not JSON: {exc.msg.removesuffix(' at')} at column {exc.colno}"
+        if why is not None and n == len(lines) and cut_tail:
+            why = f"cut off, the last write of a killed run: {why}"
+        if why is None:
+            records[rec["key"]] = rec
+            good.append(line)
+        else:
+            skipped.append((n, why))
+    moved_to = None
+    if repair and (skipped or cut_tail):
+        moved_to = cache_path.with_name(cache_path.name + ".rejected") if skipped else None
+        if skipped:
+            with open(moved_to, "ab") as f:
+                f.write(b"".join(lines[n - 1] + b"\n" for n, _ in skipped))
+                f.flush()
+                os.fsync(f.fileno())
+        # atomic: a kill leaves either the old file or the cleaned one
+        tmp = cache_path.with_name(cache_path.name + f".part{os.getpid()}")
+        with open(tmp, "wb") as f:
+            f.write(b"".join(line + b"\n" for line in good))
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, cache_path)
+    if skipped:
+        _warn_skipped(cache_path, skipped, moved_to)
     return records
 
 
@@ -197,8 +266,8 @@ def run_batch(
     ----------
     trial_fn : picklable top-level function ``dict -> dict`` (see the module docstring).
     inputs : one dict per trial (JSON-serialisable).
-    cache_path : JSON-lines cache; created if missing, appended to, never rewritten (except
-        for cutting a truncated last line left by a killed run).
+    cache_path : JSON-lines cache; created if missing, appended to, never rewritten except to move
+        bad lines (a truncated last line of a killed run, garbage) out, see :func:`load_records`.
     workers : processes in a spawn-context pool; ``1`` runs in this process (tests, debugging).
     desc : tqdm label.
     key_fn : ``inputs -> str`` identifying a trial (default :func:`default_key`); keys must be unique.
@@ -208,6 +277,16 @@ def run_batch(
     """
     from tqdm.auto import tqdm
 
+    if not callable(trial_fn):
+        raise TypeError(f"run_batch: trial_fn must be a function dict -> dict, got {type(trial_fn).__name__}")
+    if isinstance(workers, bool) or not isinstance(workers, numbers.Integral) or workers < 1:
+        raise ValueError(f"run_batch: workers must be an integer >= 1 (1: in this process), got {workers!r}")
+    if not (isinstance(max_abs, (int, float)) and max_abs > 0):
+        raise ValueError(f"run_batch: max_abs must be a positive number, got {max_abs!r}")
+    inputs = list(inputs)
+    for n, i in enumerate(inputs):
+        if not isinstance(i, dict):
+            raise TypeError(f"run_batch: input {n} is a {type(i).__name__}, not a dict: {i!r:.80}")
     inputs = [dict(i) for i in inputs]
     key_fn = key_fn or default_key
     keys = [str(key_fn(i)) for i in inputs]
@@ -296,6 +375,16 @@ def _run_pool(trial_fn, todo, workers, max_abs, finish) -> None:
             if broken:
                 for fut, (k, i, _alone) in inflight.items():
                     solo.append((k, i))
+        except KeyboardInterrupt:
+            # Ctrl-C: stop now rather than wait for the trials in flight (unrecorded, they rerun on
+            # resume); the executor has no public way to stop its workers
+            procs = list((getattr(pool, "_processes", None) or {}).values())
+            for proc in procs:
+                proc.terminate()
+            for proc in procs:
+                proc.join(timeout=10)
+            broken = True
+            raise
         finally:
             pool.shutdown(wait=not broken, cancel_futures=True)
 
