@@ -16,9 +16,11 @@ from .catalog import (
     procedural_object,
 )
 from .database import MANIFEST, ObjectDataError
-from .decomposition import DEFAULT_PARAMS, CoacdParams
+from .decomposition import DEFAULT_PARAMS, CoacdParams, DecompositionCacheWarning
+from .frames import BaseFrameWarning
 
 __all__ = [
     "OBJECTS", "KitchenObject", "StandInWarning", "UnknownObjectError", "known_names", "load_object",
     "load_scan_file", "procedural_object", "MANIFEST", "ObjectDataError", "DEFAULT_PARAMS", "CoacdParams",
+    "DecompositionCacheWarning", "BaseFrameWarning",
 ]
