@@ -366,9 +366,9 @@ def test_condense_midpoints_unknown_task_message():
 
     from pacman_lab.contact_optimisation import chapter
 
-    p = replace(chapter.Params.fast(), condense_midpoints=("disk_thre",))
-    with pytest.raises(ValueError, match=r"Params.condense_midpoints names unknown tasks \['disk_thre'\]"):
-        chapter.solve_task("disk_env", 4, p)
+    with pytest.raises(ValueError, match=re.escape(
+            "Params.condense_midpoints = ('disk_thre',): must be a tuple of 'disk_env', 'disk_env_lift', 'capsule_gripper', 'disk_three', 'disk_three_ts'")):
+        replace(chapter.Params.fast(), condense_midpoints=("disk_thre",))
 
 
 def test_fine_mumps_workspace_reaches_the_fine_stage_and_keeps_its_solve():
@@ -419,9 +419,10 @@ def test_fine_weight_steps_messages():
     with pytest.raises(ValueError, match=re.escape("Params.fine_weight_steps for disk_three_ts must be an int in 0..2 "
                                                    "(its earlier rho values [1.0, 10.0]), got 3")):
         chapter.fine_homotopy(prob, 3)
-    p = replace(chapter.Params.fast(), fine_weight_steps=(("disk_thre", 1),))
-    with pytest.raises(ValueError, match=r"Params.fine_weight_steps names unknown tasks \['disk_thre'\]"):
-        chapter.solve_task("disk_env", 4, p)
+    with pytest.raises(ValueError, match=re.escape(
+            "Params.fine_weight_steps = (('disk_thre', 1),): must be a tuple of (task, integer >= 0) pairs, "
+            "each task of 'disk_env', 'disk_env_lift', 'capsule_gripper', 'disk_three', 'disk_three_ts' at most once")):
+        replace(chapter.Params.fast(), fine_weight_steps=(("disk_thre", 1),))
 
 
 def test_fine_mumps_workspace_message():
@@ -429,9 +430,8 @@ def test_fine_mumps_workspace_message():
 
     from pacman_lab.contact_optimisation import chapter
 
-    p = replace(chapter.Params.fast(), fine_mumps_workspace=-1)
-    with pytest.raises(ValueError, match=r"Params.fine_mumps_workspace must be a percentage >= 0 \(an int\), got -1"):
-        chapter.solve_task("disk_env", 4, p)
+    with pytest.raises(ValueError, match=re.escape("Params.fine_mumps_workspace = -1: must be an integer in [0, inf)")):
+        replace(chapter.Params.fast(), fine_mumps_workspace=-1)
 
 
 def test_instability_text_names_unstable_and_diverged_open_loops():
@@ -492,12 +492,11 @@ def test_consistent_fine_message():
 
     from pacman_lab.contact_optimisation import chapter
 
-    p = replace(chapter.Params.fast(), consistent_fine=("disk_env",))
-    with pytest.raises(ValueError, match=re.escape("Params.consistent_fine names penalty-model tasks ['disk_env']; "
-                                                   "it applies to time-stepping tasks")):
-        chapter.solve_task("disk_env", 4, p)
-    with pytest.raises(ValueError, match=re.escape("Params.consistent_fine names unknown tasks ['capsule']")):
-        chapter.solve_task("disk_env", 4, replace(p, consistent_fine=("capsule",)))
+    for bad in (("disk_env",), ("capsule",)):  # a penalty-model task, an unknown one
+        with pytest.raises(ValueError, match=re.escape(
+                f"Params.consistent_fine = {bad!r}: must be a tuple of time-stepping tasks: "
+                "'capsule_gripper', 'disk_three_ts'")):
+            replace(chapter.Params.fast(), consistent_fine=bad)
 
 
 def test_consistent_fine_guess_names_the_step_it_cannot_clear():

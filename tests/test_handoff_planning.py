@@ -681,9 +681,8 @@ def test_robustness_summary_counts_runs_and_names_unknown_experiments():
 
     from pacman_lab.handoff_planning import chapter as ch
 
-    bad = dataclasses.replace(ch.Params.fast(), robustness_experiments=("exp9",))
-    with pytest.raises(ValueError, match=r"Params.robustness_experiments names unknown experiments \['exp9'\]"):
-        ch._robustness(None, bad, {}, progress=False)
+    with pytest.raises(ValueError, match=r"^Params.robustness_experiments = \('exp9',\): must be a tuple of 'exp1', 'exp2'$"):
+        dataclasses.replace(ch.Params.fast(), robustness_experiments=("exp9",))
     # no other seeds: the main run is the only row; a failed run, or a plan that failed, counts as
     # outside the tolerance
     p = dataclasses.replace(ch.Params.fast(), robustness_seeds=(), robustness_experiments=("exp1", "exp2"))
@@ -720,5 +719,5 @@ def test_wider_ik_adds_seeds_after_the_robots_own_and_restores_them(vito):
 def test_exec_params_release_learning_names_its_choices():
     from pacman_lab.handoff_planning import execution
 
-    with pytest.raises(ValueError, match=r"ExecParams.release_learning must be 'off', 'lying' or 'all', not 'yes'"):
+    with pytest.raises(ValueError, match=r"^ExecParams.release_learning = 'yes': must be one of 'off', 'lying', 'all'$"):
         execution.ExecParams(release_learning="yes")

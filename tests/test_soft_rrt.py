@@ -193,12 +193,12 @@ def test_comparisons_when_projection_never_solves_in_the_median_run():
     """A CPU budget too small for projection RRT* in most seeds: the time ratio is infinite and the
     side-by-side table says so in words instead of failing to format it."""
     from pacman_lab.core.tables import comparison_table
-    from pacman_lab.soft_rrt.chapter import Results
+    from pacman_lab.soft_rrt.chapter import Params, Results
 
     recs = ([{"planner": "soft-RRT*", "first_solution_time": 0.5, "path_cost": 2.0}] * 3
             + [{"planner": "projection RRT*", "first_solution_time": None, "path_cost": None}] * 2
             + [{"planner": "projection RRT*", "first_solution_time": 1.0, "path_cost": 2.5}])
-    r = Results(params={"n_seeds": 3, "budget": 1.0}, problem={"epsilon": 0.1}, rho=[], main={}, tree_edge_max_C=[],
+    r = Results(params=Params(n_seeds=3, budget=1.0), problem={"epsilon": 0.1}, rho=[], main={}, tree_edge_max_C=[],
                 path={"C": [0.05], "clearance": [0.01]}, fine_max_C=0.06, free_run={"crosses_obstacle": True},
                 comparison=recs, execution={}, timings={})
     assert r.summary()["projection RRT*"]["t_ratio_to_soft"] == float("inf")

@@ -212,8 +212,8 @@ def test_finger_conditioning_knobs():
     assert all(np.min(l.get_inertia()) >= 1e-6 * (1 - 1e-5) for l in art.get_links()
                if not l.get_name().endswith(("root_link", "mount_link", "palm_link")))
     assert all(j.get_armature()[0] == pytest.approx(1e-6) for j in art.get_active_joints())
-    with pytest.raises(ValueError, match="PhysicsParams.finger_mass_scale must be positive, got 0.0"):
-        masses(PhysicsParams(finger_mass_scale=0.0))
+    with pytest.raises(ValueError, match=r"^PhysicsParams.finger_mass_scale = 0.0: must be a number in \(0.0, inf\)$"):
+        PhysicsParams(finger_mass_scale=0.0)
 
 
 def test_fidelity_summary_reads_the_benchmark(monkeypatch, tmp_path):
@@ -235,9 +235,9 @@ def test_fidelity_summary_reads_the_benchmark(monkeypatch, tmp_path):
 
 
 def test_physics_params_reject_bad_model_names():
-    with pytest.raises(ValueError, match=r"PhysicsParams.sr_joints must be one of \('twin', 'single'\), got 'triple'"):
+    with pytest.raises(ValueError, match=r"^PhysicsParams.sr_joints = 'triple': must be one of 'single', 'twin'$"):
         PhysicsParams(sr_joints="triple")
-    with pytest.raises(ValueError, match="PhysicsParams.speed_window must be >= 0 s, got -1"):
+    with pytest.raises(ValueError, match=r"^PhysicsParams.speed_window = -1: must be a number in \[0.0, inf\)$"):
         PhysicsParams(speed_window=-1)
 
 

@@ -17,19 +17,21 @@ normal, 8 rotations) and the same trial and physics, so both columns see identic
 """
 from __future__ import annotations
 
-import hashlib
-import json
 import math
 import time
 import warnings
 from collections import Counter
-from dataclasses import asdict, dataclass, field, replace
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
+from pacman_lab.core.interface import ChapterParams, param
 from pacman_lab.core.runcache import cached_run
 from pacman_lab.core.seeds import DEFAULT_SEED
+from pacman_lab.sim.grasp_trials import NONEMPTY_OBJECT_NAMES, OBJECT_NAMES, is_known_object, run_trials
+from pacman_lab.sim.grasp_trials import is_stable as _stable
+from pacman_lab.sim.grasp_trials import trial_input as _trial_input
 from pacman_lab.softhand_grasping.physics import PhysicsParams
 
 
@@ -46,45 +48,64 @@ NAME = "box_grasping"
 PAPER_OBJECTS = ("colander", "cup", "plate", "pot")  # the rows of A.2 Table I
 
 
+def _names(default: tuple, doc: str, nonempty: bool = False):
+    return param(default, each=True, nonempty=nonempty, check=is_known_object,
+                 text=NONEMPTY_OBJECT_NAMES if nonempty else OBJECT_NAMES, doc=doc)
+
+
+def _flag(default: bool, doc: str):
+    return param(default, choices=(False, True), doc=doc)
+
+
 @dataclass(frozen=True)
-class Params:
+class Params(ChapterParams):
     """Every knob of the chapter (A.2 Sec. II-IV unless stated)."""
 
-    objects: tuple = ("colander", "cup", "plate", "pot", "kettle")  # A.2 Sec. IV, Fig. 7
-    n_points: int = 5000  # surface samples of the full cloud (not stated in the paper)
-    t: float = 0.9  # Alg. 1 stop parameter (the paper shows several values, Fig. 2)
-    box_method: str = "pca"  # FindBoundingBox: PCA axes (Sec. III) or "minimum"
-    n_grid: int = 50  # split lines per face axis: n_grid - 1 (our choice)
-    min_points_fraction: float = 0.02  # smallest half of a split, share of the cloud (our choice)
-    split_criterion: str = "relative"  # see mvbb.find_best_split
-    n_boxes: int = 5  # Sec. III-A: "the first 5 boxes"
-    n_candidates: int = 200  # Sec. III-A: 5 x 40 per object; spread evenly over the boxes found
-    selection: str = "outermost"  # Sec. III: outermost box first ("largest" as an option)
-    hand_offset: float = 0.005  # m, Sec. III: H 5 mm outside the box along -z
-    hand_mount_box: bool = True  # collision check: the paper's 6 boxes + our hand's flange mount (collision.py)
-    x_across_palm: bool = False  # hand frame: x_H along the fingers (A.1's frame) or across the palm
-    alpha_max_deg: float = 90.0  # deg, scan limit of alpha_t (our choice)
-    n_scan: int = 20  # scan steps for the collision-free ranges of x_t and alpha_t
-    max_draws_per_box: int = 4000  # draws before a box counts as unreachable (plate: ~1.4 % of draws are free)
+    objects: tuple = _names(("colander", "cup", "plate", "pot", "kettle"), "A.2 Sec. IV, Fig. 7", nonempty=True)
+    n_points: int = param(5000, lo=4, doc="surface samples of the full cloud (not stated in the paper; a box needs 4)")
+    t: float = param(0.9, lo=0.0, hi=1.0, lo_open=True,
+                     doc="Alg. 1 stop parameter: split if children's volume < t x parent's (Fig. 2 shows several)")
+    box_method: str = param("pca", choices=("pca", "minimum"),
+                            doc="FindBoundingBox: PCA axes (Sec. III) or minimum volume")
+    n_grid: int = param(50, lo=2, doc="split lines per face axis: n_grid - 1 (our choice)")
+    min_points_fraction: float = param(0.02, lo=0.0, hi=0.5,
+                                       doc="smallest half of a split, share of the cloud (our choice)")
+    split_criterion: str = param("relative", choices=("relative", "absolute"), doc="see mvbb.find_best_split")
+    n_boxes: int = param(5, lo=1, doc='Sec. III-A: "the first 5 boxes"')
+    n_candidates: int = param(200, lo=1, doc="Sec. III-A: 5 x 40 per object; spread evenly over the boxes found")
+    selection: str = param("outermost", choices=("outermost", "largest"), doc="Sec. III: outermost box first")
+    hand_offset: float = param(0.005, lo=0.0, unit="m", doc="Sec. III: H 5 mm outside the box along -z")
+    hand_mount_box: bool = _flag(True, "collision check: the paper's 6 boxes + our hand's flange mount (collision.py)")
+    x_across_palm: bool = _flag(False, "hand frame: x_H along the fingers (A.1's frame) or across the palm")
+    alpha_max_deg: float = param(90.0, lo=0.0, hi=180.0, lo_open=True, unit="deg",
+                                 doc="scan limit of alpha_t (our choice)")
+    n_scan: int = param(20, lo=1, doc="scan steps for the collision-free ranges of x_t and alpha_t")
+    max_draws_per_box: int = param(4000, lo=1,
+                                   doc="draws before a box counts as unreachable (plate: ~1.4 % of draws are free)")
     # Fig. 2 analogue
-    fig2_objects: tuple = ("cup", "pot", "kettle")
-    fig2_t: tuple = (0.8, 0.9, 0.95)
+    fig2_objects: tuple = _names(("cup", "pot", "kettle"), "Fig. 2 analogue: objects decomposed")
+    fig2_t: tuple = param((0.8, 0.9, 0.95), each=True, lo=0.0, hi=1.0, lo_open=True,
+                          doc="Fig. 2 analogue: stop parameters t")
     # A.1 method (Table I, first column), same trial and physics
-    a1_points: int = 25  # random mesh points ...
-    a1_rot: int = 8  # ... x 8 rotations about the palm normal = 200 per object
+    a1_points: int = param(25, lo=1, doc="A.1 method: random mesh points ...")
+    a1_rot: int = param(8, lo=1, doc="... x 8 rotations about the palm normal = 200 per object")
     # beyond the paper: single-view partial cloud from a virtual depth camera
-    partial_objects: tuple = ("colander", "cup", "plate", "pot", "kettle")
-    partial_candidates: int = 200
-    camera_distance: float = 0.6  # m from the object's bounding-box centre
-    camera_elevation_deg: float = 35.0
-    camera_azimuth_deg: float = 45.0  # from the object's +x (its feature: handle or spout)
-    camera_width: int = 160
-    camera_height: int = 120
+    partial_objects: tuple = _names(("colander", "cup", "plate", "pot", "kettle"),
+                                    "beyond the paper: objects planned on a single-view partial cloud")
+    partial_candidates: int = param(200, lo=1, doc="MVBB candidates per object on the partial cloud")
+    camera_distance: float = param(0.6, lo=0.0, lo_open=True, unit="m",
+                                   doc="depth camera from the object's bounding-box centre")
+    camera_elevation_deg: float = param(35.0, lo=-90.0, hi=90.0, unit="deg", doc="depth camera elevation")
+    camera_azimuth_deg: float = param(45.0, lo=-360.0, hi=360.0, unit="deg",
+                                      doc="depth camera azimuth from the object's +x (its handle or spout)")
+    camera_width: int = param(160, lo=1, unit="px", doc="depth image width")
+    camera_height: int = param(120, lo=1, unit="px", doc="depth image height")
     # cross-check of the 6-box check against SAPIEN's exact contact at t = 0
-    crosscheck_rejected: int = 20  # 6-box-colliding draws per object checked in SAPIEN
-    physics: PhysicsParams = field(default_factory=_a1_physics)
-    workers: int = 2
-    seed: int = DEFAULT_SEED
+    crosscheck_rejected: int = param(20, lo=0, doc="6-box-colliding draws per object checked in SAPIEN at t = 0")
+    physics: PhysicsParams = param(default_factory=_a1_physics, check=lambda v: isinstance(v, PhysicsParams),
+                                   text="a PhysicsParams", doc="A.1's physics, unchanged (both columns alike)")
+    workers: int = param(2, lo=1, doc="trial processes (the machine's 2 cores)")
+    seed: int = param(DEFAULT_SEED, lo=0, doc="root of every random stream (core.seeds)")
 
     @classmethod
     def paper(cls) -> "Params":
@@ -113,34 +134,6 @@ def _load(name: str):
         return load_object(name)
 
 
-def _key(d: dict) -> str:
-    blob = json.dumps(d, sort_keys=True, separators=(",", ":"), default=float)
-    return hashlib.sha256(blob.encode()).hexdigest()[:16]
-
-
-def _trial_input(obj: str, grasp_pose: np.ndarray, physics: PhysicsParams, **labels) -> dict:
-    d = {"object": obj, "palm_pose": np.round(np.asarray(grasp_pose, float), 9).tolist(),
-         "physics": physics.to_dict(), **labels}
-    d["key"] = _key(d)
-    return d
-
-
-def _batch(inputs: list[dict], out: Path | None, name: str, workers: int, progress: bool) -> list[dict]:
-    from pacman_lab.sim.batch import run_batch
-    from pacman_lab.softhand_grasping.trial import grasp_trial
-
-    if not inputs:
-        return []
-    if out is None:
-        import tempfile
-
-        with tempfile.TemporaryDirectory() as tmp:
-            return run_batch(grasp_trial, inputs, Path(tmp) / f"{name}.jsonl", workers=workers, desc=name,
-                             progress=progress)
-    Path(out).mkdir(parents=True, exist_ok=True)
-    return run_batch(grasp_trial, inputs, Path(out) / f"{name}.jsonl", workers=workers, desc=name, progress=progress)
-
-
 def to_grasp_frame(palm_link_pose: np.ndarray) -> np.ndarray:
     """A.1's trial takes the palm *contact* frame (``GRASP_FRAME_IN_PALM``); ours are palm-link poses."""
     from pacman_lab.robots.softhand import GRASP_FRAME_IN_PALM
@@ -156,10 +149,6 @@ def camera_pose(obj_mesh, distance: float, elevation_deg: float, azimuth_deg: fl
     el, az = np.radians(elevation_deg), np.radians(azimuth_deg)
     eye = c + distance * np.array([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)])
     return look_at(eye, c)
-
-
-def _stable(r: dict) -> bool:
-    return r.get("status") == "ok" and r.get("outcome") == "stable"
 
 
 def _n_per_box(total: int, n_boxes: int) -> list[int]:
@@ -276,8 +265,8 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> "Resu
                     inputs.append(_trial_input(obj, to_grasp_frame(T), ph, method="mvbb", cloud="partial",
                                                box=c.box_index, rank=pc.index(c), pose=k, x_t=float(c.x_t[k]),
                                                alpha_t=float(c.alpha_t[k])))
-    records = _batch(inputs, out, "a2_trials", params.workers, progress)
-    t0_records = _batch(t0_inputs, out, "a2_t0_crosscheck", params.workers, progress)
+    records = run_trials(inputs, out, "a2_trials", params.workers, progress)
+    t0_records = run_trials(t0_inputs, out, "a2_t0_crosscheck", params.workers, progress)
 
     # Fig. 2 analogue: decompositions for three t (no trials)
     fig2 = {}

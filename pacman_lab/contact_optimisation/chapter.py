@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..core.interface import ChapterParams, param
 from ..core.paper_values import A7
 from ..core.report import Comparison, to_jsonable
 from ..core.runcache import cached_run
@@ -101,119 +102,78 @@ FAR_START_IPOPT = {"ipopt.mu_init": 0.1, "ipopt.bound_push": 1e-2, "ipopt.bound_
 UNSCALED_KKT = {"ipopt.mumps_scaling": 0, "ipopt.mumps_permuting_scaling": 0}
 
 
+#: The tasks of the time-stepping model (eq. 8-9); the others use the penalty model (eq. 4-7).
+TIME_STEPPING = tuple(t for t in ALL_TASKS if tk.TASKS[t].model == "time-stepping")
+
+
+def _task_list_text(nonempty: bool) -> str:
+    return ("a non-empty" if nonempty else "a") + " tuple of " + ", ".join(repr(t) for t in ALL_TASKS)
+
+
+def _tasks(default: tuple, doc: str, nonempty: bool = False):
+    return param(default, each=True, nonempty=nonempty, choices=ALL_TASKS, text=_task_list_text(nonempty), doc=doc)
+
+
+def _per_task(default: tuple, lo: int, doc: str):
+    """A tuple of (task, integer >= ``lo``) pairs, each task at most once."""
+    def ok(v) -> bool:
+        try:
+            pairs = [(t, n) for t, n in v]
+        except (TypeError, ValueError):
+            return False
+        return (len({t for t, _ in pairs}) == len(pairs)
+                and all(t in ALL_TASKS and isinstance(n, int) and not isinstance(n, bool) and n >= lo
+                        for t, n in pairs))
+
+    return param(default, check=ok, text=f"a tuple of (task, integer >= {lo}) pairs, each task of "
+                 + ", ".join(repr(t) for t in ALL_TASKS) + " at most once", doc=doc)
+
+
 @dataclass(frozen=True)
-class Params:
+class Params(ChapterParams):
     """Every knob of the chapter; geometry and weights live in ``tasks.GEOMETRY`` (fixed)."""
 
-    seed: int = DEFAULT_SEED  # no randomness in the solves; kept for the common interface
-    tasks: tuple[str, ...] = ALL_TASKS
-    N: tuple[tuple[str, int], ...] = (("disk_env", 180), ("disk_env_lift", 180), ("capsule_gripper", 160),
-                                     ("disk_three", 200), ("disk_three_ts", 200))  # intervals per task (Sec. VI)
-    max_iter: int = 3000  # IPOPT iterations per homotopy stage
-    tol: float = 1e-6  # IPOPT tolerance
-    linear_solver: str = "mumps"  # no HSL here (MA57 of Sec. V-C unavailable)
-    # "sx": SX stage functions mapped inside an MX graph (Sec. V-D); "expand": that graph expanded to
-    # one SX graph -- the same functions, 2x faster derivatives here (benchmark), so the default
-    graph: str = "expand"
-    resimulate: bool = True
-    animation_frames: int = 40
-    # coarse-to-fine warm start: solve the whole homotopy at this N first, interpolate the solution
-    # to the task's N and solve the last homotopy stage there (``fine_weight_steps``: after lower
-    # exact-penalty weights); empty: solve directly
-    coarse_N: tuple[tuple[str, int], ...] = ()
-    max_wall_time: float | None = None  # s per IPOPT call (None: unlimited); a capped solve reports its status
-    workers: int = 2  # processes solving tasks side by side (the tasks are independent)
-    # penalty tasks whose coarse-to-fine stage (the solve at the task's N from the interpolated coarse
-    # solution) treats x_bar_k of eq. 6 as (x_k + x_k+1)/2 instead of a variable with its defining
-    # equality (``TrajectoryOptimiser(condense=True)``); the coarse homotopy and a direct solve stay
-    # lifted: on a second machine (AMD EPYC, AVX2) the whole homotopy of disk_three at the fast N = 40
-    # condensed stopped at the 1,500 cap; lifted (the paper run's coarse stage) it converges on both
-    # machines. The same NLP, a smaller KKT system (disk_env at N = 180
-    # solved directly: the same optimum, f = 32800.3, in 66 instead of 90 s; 65 vs 101 ms per
-    # iteration), but IPOPT takes another path (measured, paper N, coarse-to-fine):
-    #   disk_three: lifted stops at the 1,500-iteration cap (420 s, eq. 6 residual 0.45), condensed
-    #     converges (Solved_To_Acceptable_Level, 1,324 iterations, 87-131 s, eq. 6 residual 7e-6;
-    #     gait, no slip);
-    #   disk_env: lifted converges slip-free in 595 iterations (f = 2.70), condensed in 796 to an
-    #     optimum that slips on e1 (funnel excess 6 cm/s, f = 37058): so it stays lifted;
-    #   disk_env_lift: lifted converges (1,766 iterations), condensed stops at the cap.
-    # The path is this sensitive to anything: METIS ordering in MUMPS instead of the default took
-    # disk_env's lifted fine stage to the cap as well. In that stage 525 of 596 iterations needed
-    # IPOPT's inertia correction (a second factorisation), which is why an iteration costs
-    # ~150 ms at N = 180, not the ~80 ms of one factorisation.
-    condense_midpoints: tuple[str, ...] = ("disk_three",)
-    # tasks whose coarse-to-fine stage (only that stage: the coarse homotopy keeps the default, on
-    # which the paths below were measured) runs MUMPS unscaled (``UNSCALED_KKT``). Measured on the
-    # fine stage from the same N = 40 / 20 solution (iterations, s; scaled -> unscaled): disk_env
-    # 595, 57 -> 597, 32 (f 2.70 -> 2.69); disk_env_lift 805, 67 -> 712, 39; disk_three_ts
-    # 1,484, 90 -> 1,188, 58. Not for disk_three (1,324 it -> the 1,500 cap, f 0.17 -> 319) nor
-    # capsule_gripper (the cap either way, 111 -> 126 s). Unscaled in every stage as well, the
-    # coarse solutions change and the fine stages with them (see the record above FINE_STAGE_IPOPT).
-    # Also measured on disk_three_ts's fine stage, unscaled: PORD or METIS ordering, the same 1,188
-    # iterations in 66-67 s; velocities of the fine guess from its q differences (eq. 8a) instead
-    # of interpolated, the 1,500 cap (85 s); mu_init 1e-3 or 1e-5 instead of 1e-4, the cap too
-    # (88 / 77 s). An intermediate level: disk_three 40 -> 100 -> 200
-    # 974 + 806 iterations (88 s), disk_three_ts 20 -> 60 -> 200 1,471 + 1,197 (73 s). disk_three's
-    # fine stage lifted and unscaled: 1,442 iterations, 109 s; from a coarse N = 67 instead of 40:
-    # 1,346 iterations, 63 s, to a worse optimum (f 0.76, 0.17 as set). disk_three's coarse stages
-    # condensed too: 20 + 54 s to f 5.8; unscaled too: 29 + 43 s to f 1.3 (as set: 24 + 54 s, f 0.17).
-    # disk_three's fine stage with one of the two MUMPS scalings off: mumps_scaling 0, 1,162
-    # iterations to f 0.32; mumps_permuting_scaling 0, 1,404 to f 0.27; neither faster.
-    unscaled_fine: tuple[str, ...] = ("disk_env", "disk_env_lift", "disk_three_ts")
-    # MUMPS's workspace in the coarse-to-fine stage, % over its own estimate. IPOPT's default, 1000,
-    # is allocated afresh at each factorisation: on disk_three's fine stage 7 of 62 s were the
-    # kernel's page faults (sys time); with 100, 55 s for the same 1,324 iterations (benchmark:
-    # ``--only-workspace``). Too little is not harmless: with 0, MUMPS runs short, IPOPT enlarges
-    # it and refactorises, and disk_three_ts's fine stage at N = 16 ended Restoration_Failed. The
-    # coarse stages keep IPOPT's default: there 100 changed the paths (disk_env's fine stage
-    # 597 -> 652 iterations, disk_three's to the cap).
-    fine_mumps_workspace: int = 100
-    # per task, how many earlier values of the exact-penalty weight (the last homotopy parameter:
-    # the funnel slack's weight of the penalty model, rho of 9a-c in time stepping) the
-    # coarse-to-fine stage solves before the final one, the model's other parameters at their final
-    # values (``fine_homotopy``); absent or 0: the final stage only. The interpolated guess is
-    # infeasible at the fine N, and a lower weight lets the slack or the complementarity products
-    # absorb that while IPOPT finds the fine solution; the final weight then makes it exact again in
-    # a few iterations. Measured on a second machine (AMD EPYC, AVX2), where with the final stage
-    # only disk_env converged to an optimum that uses the slack (f 3020.8; 2.70 on the first) and
-    # disk_env_lift and disk_three_ts stopped at the cap (disk_env_lift with or without MUMPS's
-    # scaling, lifted or condensed): with one step (1e3 -> 1e5) disk_env 484 + 14 iterations to f 3.04, disk_env_lift
-    # 785 + 7 to f 0.478; disk_three_ts from its then fast N = 20 with two (rho 1 -> 10 -> 100)
-    # 797 + 1,103 + 218 to f 0.067 (one step: the cap in the rho = 100 stage; an intermediate N = 60:
-    # the cap), and from N = 40 (its coarse N now) 842 iterations with none, 857 + 470 with one, 1,239
-    # + 83 + 97 with two. Not for disk_three (320 iterations there without, 1,473 + 782 with one step)
-    # nor capsule_gripper (rho = 1 at N = 160 stops at the cap; so does a chain 20 -> 40 -> 80 -> 160).
-    fine_weight_steps: tuple[tuple[str, int], ...] = (("disk_env", 1), ("disk_env_lift", 1))
-    # time-stepping tasks whose coarse-to-fine stage starts from the interpolated guess made
-    # consistent (``tasks.ts_consistent_guess``: no penetration, eq. 8a, the cones and slip rates of
-    # 9a-c) with ``FAR_START_IPOPT``. Measured on capsule_gripper (AMD EPYC, AVX2; N = 20 -> 160):
-    # from the interpolated guess its fine stage had stopped at the cap in every variant recorded
-    # above; from the consistent guess it converges (Solved_To_Acceptable_Level, 1,427 iterations,
-    # 190 s in the paper run; 9a-c natural residual 1e-4), to another gait than at N = 20: the
-    # capsule is turned on P2P3 against P1P2, not in corner P3 (an earlier version of the guess, its
-    # terminal step not yet kept at the terminal pose: 1,886 iterations to f 1.26). From the N = 40
-    # solution (``Params.paper``): Solve_Succeeded, 2,084 iterations, 300 s in the paper run, f 1.06,
-    # with wall P3P4 (12 steps) and corner P3 (0.38 s). From the consistent
-    # guess and not kept: ``FINE_STAGE_IPOPT`` (restoration at iteration 1, the cap at f 1.6e5),
-    # mu_init 1e-2 or 1e-3 with a bound push of 1e-3 or 1e-4 (f 2.7e3 / 8.1e3 after 1,100 / 1,200
-    # iterations), mu_init 1 (f 312 after 970), the adaptive barrier update (f 1.2e3 after 720);
-    # the bounds gamma >= 0 and lambda_N >= 0 dropped (implied by 9b and 9c), from the interpolated
-    # guess: the cap at f 1.6e5; helper impulses on the object in eq. 8b (L1 cost, weight 1 or
-    # 100 per lambda_ref), the guess then feasible: the cap at f 0.64 (helpers still carrying
-    # 3.3 lambda_ref) or 1.15 (helpers 0.015 lambda_ref), the same P1P2 gait. With the guess as
-    # kept: a bound push of 1e-6 (mu_init 0.1) Solve_Succeeded in 1,664 iterations to f 1.18, the
-    # same gait; mu_linear_decrease_factor 0.1, 1,526 to f 1.37; MUMPS unscaled (``UNSCALED_KKT``)
-    # Infeasible_Problem_Detected after 2,427. From the N = 40 solution (2,084 iterations as set:
-    # ~700 at mu 0.1 and 0.02, then ~1,370 at mu 2e-6 while f falls from 1.38 to 1.06; all but 1%
-    # of them with an inertia correction, i.e. two or more MUMPS factorisations), measured and not
-    # kept: a barrier decreasing linearly (mu_superlinear_decrease_power 1.01), 1,886 iterations to
-    # f 1.05, the same gait; with mu_linear_decrease_factor 0.5 too, 1,731 to f 1.15 (22 steps on
-    # P3P4); the inertia-free curvature test (neg_curv_test_tol 1e-12), the cap at f 2.04; a
-    # limited-memory Hessian, the cap; the complementarity penalty's Hessian left out (``hess_lag``),
-    # at N = 40 from 20 the cap instead of 1,054 iterations; the guess's steps projected one by one
-    # onto eq. 8-9 (each a small NLP) before the solve: restoration at iteration 29 (mu 0.1) or 1
-    # (mu 1e-4); the projection drifts 1.1 rad from the guess and fails at 5 of the 160 steps.
-    consistent_fine: tuple[str, ...] = ("capsule_gripper",)
+    seed: int = param(DEFAULT_SEED, lo=0, doc="no randomness in the solves; kept for the common interface")
+    tasks: tuple[str, ...] = _tasks(ALL_TASKS, "the A.7 tasks solved (Sec. VI)", nonempty=True)
+    N: tuple[tuple[str, int], ...] = _per_task(
+        (("disk_env", 180), ("disk_env_lift", 180), ("capsule_gripper", 160), ("disk_three", 200),
+         ("disk_three_ts", 200)), 1, "intervals per task (Sec. VI: h = T/N)")
+    max_iter: int = param(3000, lo=1, doc="IPOPT iterations per homotopy stage")
+    tol: float = param(1e-6, lo=0.0, lo_open=True, doc="IPOPT tolerance")
+    linear_solver: str = param("mumps", choices=("mumps", "ma27", "ma57", "ma77", "ma86", "ma97", "pardiso", "spral"),
+                               doc="IPOPT's linear solver (no HSL here: MA57 of Sec. V-C unavailable)")
+    graph: str = param("expand", choices=("sx", "expand", "mx"),
+                       doc="'sx': SX stage functions in an MX graph (Sec. V-D); 'expand': one SX graph, "
+                           "the same functions with 2x faster derivatives here (benchmark)")
+    resimulate: bool = param(True, choices=(False, True), doc="re-simulate the optimised inputs open loop")
+    animation_frames: int = param(40, lo=2, doc="frames of each task's meshcat animation")
+    coarse_N: tuple[tuple[str, int], ...] = _per_task(
+        (), 1, "coarse-to-fine warm start: the whole homotopy at this N, interpolated to the task's N, "
+               "where the last stage is solved (empty: solve directly)")
+    max_wall_time: float | None = param(None, lo=0.0, lo_open=True, none_ok=True, unit="s",
+                                        doc="per IPOPT call (None: unlimited); a capped solve reports its status")
+    workers: int = param(2, lo=1, doc="processes solving tasks side by side (the tasks are independent)")
+    # The fine-stage options below were each chosen by measuring IPOPT's path per task (iterations,
+    # time, optimum; on two machines): that path changes with any of them, so each applies only to
+    # the tasks where it converged, or converged faster (``benchmarks/bench_contact_optimisation.py``).
+    condense_midpoints: tuple[str, ...] = _tasks(
+        ("disk_three",), "penalty tasks whose fine stage takes x_bar_k of eq. 6 as (x_k + x_k+1)/2, not a "
+                         "variable (a smaller KKT system; disk_three converges only so)")
+    unscaled_fine: tuple[str, ...] = _tasks(
+        ("disk_env", "disk_env_lift", "disk_three_ts"),
+        "tasks whose fine stage runs MUMPS unscaled (UNSCALED_KKT: 1.5-1.8x faster there, the same optimum)")
+    fine_mumps_workspace: int = param(100, lo=0, unit="%",
+                                      doc="MUMPS workspace over its estimate in the fine stage (IPOPT's 1000 % "
+                                          "costs page faults; 0 makes MUMPS refactorise)")
+    fine_weight_steps: tuple[tuple[str, int], ...] = _per_task(
+        (("disk_env", 1), ("disk_env_lift", 1)), 0,
+        "earlier exact-penalty weights the fine stage solves first (fine_homotopy): the slack absorbs "
+        "the interpolated guess's infeasibility (0: the final weight only)")
+    consistent_fine: tuple[str, ...] = param(
+        ("capsule_gripper",), each=True, choices=TIME_STEPPING,
+        text="a tuple of time-stepping tasks: " + ", ".join(repr(t) for t in TIME_STEPPING),
+        doc="time-stepping tasks whose fine stage starts from the interpolated guess made consistent "
+            "(tasks.ts_consistent_guess, FAR_START_IPOPT); capsule_gripper converges only so")
 
     @classmethod
     def paper(cls) -> "Params":
@@ -312,18 +272,6 @@ def solve_task(task: str, N: int, params: Params, require_success: bool = False)
     stage solved at N, after the earlier exact-penalty weights ``params.fine_weight_steps`` asks for
     (``fine_homotopy``); the coarse stages are kept in ``solution.stats`` (marked ``"N"``).
     """
-    for field, named in (("condense_midpoints", params.condense_midpoints), ("unscaled_fine", params.unscaled_fine),
-                         ("fine_weight_steps", dict(params.fine_weight_steps)), ("consistent_fine", params.consistent_fine)):
-        unknown = sorted(set(named) - set(ALL_TASKS))
-        if unknown:
-            raise ValueError(f"Params.{field} names unknown tasks {unknown}; tasks: {list(ALL_TASKS)}")
-    penalty = sorted(t for t in params.consistent_fine if tk.TASKS[t].model != "time-stepping")
-    if penalty:
-        raise ValueError(f"Params.consistent_fine names penalty-model tasks {penalty}; it applies to time-stepping tasks")
-    if isinstance(params.fine_mumps_workspace, bool) or not isinstance(params.fine_mumps_workspace, int) \
-            or params.fine_mumps_workspace < 0:
-        raise ValueError("Params.fine_mumps_workspace must be a percentage >= 0 (an int), "
-                         f"got {params.fine_mumps_workspace!r}")
     Nc = dict(params.coarse_N).get(task, 0)
     kw = dict(graph=params.graph, linear_solver=params.linear_solver, max_iter=params.max_iter, tol=params.tol)
     cap = {} if params.max_wall_time is None else {"ipopt.max_wall_time": float(params.max_wall_time)}

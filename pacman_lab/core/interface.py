@@ -6,7 +6,8 @@ the tests all go through them):
 - ``Params``: a frozen dataclass deriving from :class:`ChapterParams`. Every knob is a field,
   named as in the paper, with its unit and its valid range (:func:`param`), checked at
   construction. ``Params.paper()`` gives the paper's values; ``Params.fast()`` the same code path
-  with smaller counts and horizons (never a skipped step).
+  with smaller counts and horizons (never a skipped step). Parameter sets nested in it (A.1's
+  ``PhysicsParams``) derive from :class:`ParamGroup`, with the same checks.
 - ``run(params, out=None, progress=True) -> Results``.
 - ``Results``: a dataclass satisfying :class:`ChapterResults`. ``params`` is the ``Params`` it
   ran with; ``tables()`` and ``figures()`` are keyed by short identifiers (``table1``,
@@ -75,6 +76,8 @@ class Range:
         if value is None and self.none_ok:
             return True
         if self.each:
+            if isinstance(value, str):  # a name, not a sequence of names
+                return False
             try:
                 items = list(value)
             except TypeError:

@@ -48,25 +48,38 @@ class Comparison:
                 "unit": self.unit, "ref": self.ref, "note": self.note}
 
 
-def to_jsonable(obj: Any) -> Any:
-    """Convert numpy types, dataclasses, tuples and paths into JSON-serialisable values."""
-    if dataclasses.is_dataclass(obj) and not isinstance(obj, type):
-        return {k: to_jsonable(v) for k, v in dataclasses.asdict(obj).items()}
-    if isinstance(obj, dict):
-        return {str(k): to_jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [to_jsonable(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return to_jsonable(obj.tolist())
-    if isinstance(obj, np.generic):
-        return obj.item()
-    if isinstance(obj, float) and (obj != obj or obj in (float("inf"), float("-inf"))):
-        return None
-    if isinstance(obj, Path):
-        return str(obj)
-    if hasattr(obj, "value") and hasattr(obj, "ref"):
-        return to_jsonable(obj.value)
-    return obj
+def to_jsonable(obj: Any, nonfinite: str = "null", drop_private: bool = False) -> Any:
+    """Convert numpy types, dataclasses, tuples, paths and ``PaperValue``s into JSON values.
+
+    The one sanitiser of the package. ``nonfinite="null"`` writes NaN and inf as None (strict
+    JSON, ``allow_nan=False``); ``"keep"`` leaves them numbers, for callers that must still see a
+    blown-up value or hash it unchanged (the batch runner's records and trial keys).
+    ``drop_private`` leaves out dict entries whose key starts with ``_`` (live objects a chapter
+    keeps beside its record, such as A.6's plans).
+    """
+    if nonfinite not in ("null", "keep"):
+        raise ValueError(f"to_jsonable: nonfinite = {nonfinite!r}: must be one of 'null', 'keep'")
+
+    def conv(o: Any) -> Any:
+        if dataclasses.is_dataclass(o) and not isinstance(o, type):
+            return {k: conv(v) for k, v in dataclasses.asdict(o).items()}
+        if isinstance(o, dict):
+            return {str(k): conv(v) for k, v in o.items() if not (drop_private and str(k).startswith("_"))}
+        if isinstance(o, (list, tuple)):
+            return [conv(v) for v in o]
+        if isinstance(o, np.ndarray):
+            return conv(o.tolist())
+        if isinstance(o, np.generic):
+            return conv(o.item())
+        if isinstance(o, float) and nonfinite == "null" and (o != o or o in (float("inf"), float("-inf"))):
+            return None
+        if isinstance(o, Path):
+            return str(o)
+        if hasattr(o, "value") and hasattr(o, "ref"):
+            return conv(o.value)
+        return o
+
+    return conv(obj)
 
 
 def git_commit() -> str:

@@ -19,13 +19,14 @@ from __future__ import annotations
 
 import json
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from pacman_lab.core.interface import ChapterParams, param
 from pacman_lab.core.paper_values import A6
-from pacman_lab.core.report import Comparison
+from pacman_lab.core.report import Comparison, to_jsonable
 from pacman_lab.core.runcache import cached_run
 
 from . import builders, conversion, database, graph, planner
@@ -84,43 +85,52 @@ def _close_before_open(segments: list[dict]) -> bool:
     return True
 
 
-@dataclass(frozen=True)
-class Params:
-    """Every knob of the chapter (units in comments)."""
+_EXPERIMENT_NAMES = "a tuple of " + ", ".join(repr(k) for k in EXPERIMENTS)
 
-    seed: int = 0
-    type1_weight: float = 1.0  # arc weight, same grasp / adjacent workspaces (original planner)
-    type2_weight: float = 2.0  # arc weight, grasp transition (original planner)
-    random_databases: int = 200  # random databases checked against BFS
-    random_queries: int = 10  # start/target pairs per random database
-    azimuths_deg: tuple[float, ...] = (90.0, 270.0, 0.0, 180.0)  # hand grasp candidates about the axis
-    plan_experiments: tuple[str, ...] = ("exp1", "exp2")
-    execute_experiments: tuple[str, ...] = ("exp1", "exp2")  # run in SAPIEN
-    ompl_time_limit: float = 10.0  # s per RRT-Connect query
-    exec_dt: float = 1.0 / 250.0  # s
-    joint_speed: float = 0.8  # rad/s along planned paths
-    quality_weight: float = 2.0  # extra cost (1 - Q) on entering a grasp (beyond the paper)
-    monitor_replan: bool = True  # with recoveries 0: still plan (only) from the observed pose after a drop
-    # beyond the paper: when a run ends with the object off its target (TOL_POSITION,
-    # TOL_ANGLE_DEG) or the monitor stops it at a drop, re-plan from the observed pose (off target
-    # in the target state: the cheapest cycle through a hand, ``planner.plan(move_object=True)``)
-    # and execute that re-place in the same scene, up to this many times; 0: off
-    recoveries: int = 2
-    record_animation: bool = True
-    # Vito's SoftHands: "twin" SR joints (33) or "single" (19, A.1's model), and the finger
-    # armature of the execution (ExecParams). The grasp depths and the releases were tuned on the
-    # twin hand; A.1's single-joint hand (paper mode, measured) changes the synthesised grasps and
-    # with them Exp 1's plan (a handoff through the table), and fails both experiments: with
-    # 1e-5 kg m^2 armature Exp 1 ends 31 cm / 28 deg off (7 of 18 segments), Exp 2 38 cm; without,
-    # 25 cm and 85 cm. Re-tuning the grasps for it is open work.
-    hand_sr_joints: str = "twin"
-    hand_joint_armature: float = 0.0
-    # beyond the paper: the executions rerun with these seeds (the IK seed table, the exchange
-    # poses and RRT-Connect change; the database does not), without animation, to show how often
-    # each experiment ends within tolerance (``Results.robustness``); () : none
-    robustness_seeds: tuple[int, ...] = (1, 2, 3, 4)
-    robustness_experiments: tuple[str, ...] = ("exp1", "exp2")
-    robustness_workers: int = 2  # processes running those reruns side by side (they are independent)
+
+def _experiments(default: tuple, doc: str):
+    return param(default, each=True, choices=tuple(EXPERIMENTS), text=_EXPERIMENT_NAMES, doc=doc)
+
+
+def _flag(default: bool, doc: str):
+    return param(default, choices=(False, True), doc=doc)
+
+
+@dataclass(frozen=True)
+class Params(ChapterParams):
+    """Every knob of the chapter (A.6 Sec. IV-VI unless stated)."""
+
+    seed: int = param(0, lo=0, doc="IK seed table, exchange poses and RRT-Connect (core.seeds)")
+    type1_weight: float = param(1.0, lo=0.0, lo_open=True,
+                                doc="arc weight, same grasp / adjacent workspaces (Sec. IV-A: 1)")
+    type2_weight: float = param(2.0, lo=0.0, lo_open=True, doc="arc weight, grasp transition (Sec. IV-A: 2)")
+    random_databases: int = param(200, lo=1, doc="random databases checked against breadth-first search")
+    random_queries: int = param(10, lo=1, doc="start/target pairs per random database")
+    azimuths_deg: tuple[float, ...] = param((90.0, 270.0, 0.0, 180.0), each=True, nonempty=True, lo=-360.0,
+                                            hi=360.0, unit="deg", doc="hand grasp candidates about the cylinder's axis")
+    plan_experiments: tuple[str, ...] = _experiments(("exp1", "exp2"), "Sec. VI-B experiments planned")
+    execute_experiments: tuple[str, ...] = _experiments(("exp1", "exp2"), "of them, those executed in SAPIEN")
+    ompl_time_limit: float = param(10.0, lo=0.0, lo_open=True, unit="s", doc="per RRT-Connect query")
+    exec_dt: float = param(1.0 / 250.0, lo=0.0, lo_open=True, unit="s", doc="control period of the execution")
+    joint_speed: float = param(0.8, lo=0.0, lo_open=True, unit="rad/s", doc="arm joint speed along planned paths")
+    quality_weight: float = param(2.0, lo=0.0, doc="beyond the paper: extra cost (1 - Q) on entering a grasp")
+    monitor_replan: bool = _flag(True, "with recoveries 0: still plan (only) from the observed pose after a drop")
+    # beyond the paper: a run that ends off its target (TOL_POSITION, TOL_ANGLE_DEG) or stopped at
+    # a drop is re-planned from the observed pose (``planner.plan(move_object=True)``) and executed
+    recoveries: int = param(2, lo=0, doc="re-places in the same scene after an off-target end or a drop (0: off)")
+    record_animation: bool = _flag(True, "record the meshcat animation of the executions")
+    # The grasps and releases were tuned on the twin hand; A.1's single-joint hand changes the
+    # synthesised grasps and fails both experiments (measured: Exp 1 31 cm, Exp 2 38 cm off)
+    hand_sr_joints: str = param("twin", choices=("single", "twin"),
+                                doc="Vito's SoftHands: twin SR joints (33) or single (19, A.1's model)")
+    hand_joint_armature: float = param(0.0, lo=0.0, unit="kg m^2",
+                                       doc="finger armature of the execution (ExecParams; tuned without)")
+    # beyond the paper: the executions rerun with these seeds (IK seeds, exchange poses and
+    # RRT-Connect change; the database does not), to show how often each ends within tolerance
+    robustness_seeds: tuple[int, ...] = param((1, 2, 3, 4), each=True, lo=0,
+                                              doc="seeds of the reruns (Results.robustness); (): none")
+    robustness_experiments: tuple[str, ...] = _experiments(("exp1", "exp2"), "experiments rerun with those seeds")
+    robustness_workers: int = param(2, lo=1, doc="processes running those reruns side by side")
 
     @classmethod
     def paper(cls) -> "Params":
@@ -143,7 +153,7 @@ def resting(kind: str, x: float, y: float, yaw_deg: float, table_z: float) -> np
 
 @dataclass
 class Results:
-    params: dict
+    params: Params
     fig4: dict = field(default_factory=dict)
     random_check: dict = field(default_factory=dict)
     experiment_db: dict = field(default_factory=dict)
@@ -153,20 +163,19 @@ class Results:
     timings: dict = field(default_factory=dict)
     _figs: dict = field(default_factory=dict, repr=False)
     _scenes: dict = field(default_factory=dict, repr=False)
-    _snap4: object = field(default=None, repr=False)
-    _snapx: object = field(default=None, repr=False)
 
     # ------------------------------------------------------------------ interface
     def to_dict(self) -> dict:
-        return _clean({"params": self.params, "fig4": self.fig4, "random_check": self.random_check,
-                       "experiment_db": self.experiment_db, "experiments": self.experiments, "quality": self.quality,
-                       "robustness": self.robustness, "timings": self.timings})
+        return to_jsonable({"params": self.params, "fig4": self.fig4, "random_check": self.random_check,
+                            "experiment_db": self.experiment_db, "experiments": self.experiments,
+                            "quality": self.quality, "robustness": self.robustness, "timings": self.timings},
+                           nonfinite="keep", drop_private=True)
 
     def comparisons(self) -> list[Comparison]:
         f4 = self.fig4
         rows = [
-            Comparison("type-1 arc weight", A6["arc_weights"]["type1"], self.params["type1_weight"]),
-            Comparison("type-2 arc weight", A6["arc_weights"]["type2"], self.params["type2_weight"]),
+            Comparison("type-1 arc weight", A6["arc_weights"]["type1"], self.params.type1_weight),
+            Comparison("type-2 arc weight", A6["arc_weights"]["type2"], self.params.type2_weight),
             Comparison("Fig. 4 graph: states / arcs", "21 states (Fig. 5)", f"{f4['nodes']} / {f4['arcs']}"),
             Comparison("Fig. 7: table avoided", "yes (caption)",
                        f"{'yes' if not f4['fig7']['uses_table'] else 'no'}: cost {f4['fig7']['cost']:g} vs "
@@ -240,18 +249,18 @@ class Results:
             "validation errors raised": all(self.fig4["validation"].values()),
             "quality costs avoid the poor grasp": self.quality.get("avoided", False),
         }
-        for name in self.params["plan_experiments"]:
+        for name in self.params.plan_experiments:
             e = self.experiments.get(name, {})
             c[f"{name}: IK-feasible plan found"] = bool(e.get("plan_names"))
-        if "exp1" in self.params["plan_experiments"]:
+        if "exp1" in self.params.plan_experiments:
             # Sec. VI-B: right top grasp, aerial handoff in the shared workspace to a left bottom grasp
             names = self.experiments.get("exp1", {}).get("plan_names", [])
             c["exp1 plans the paper's aerial handoff (right top -> left bottom, shared workspace)"] = any(
                 a.startswith("TopRightHand") and b.startswith("BottomLeftHand") and b.endswith("/Shared")
                 for a, b in zip(names[:-1], names[1:]))
-        if "exp2" in self.params["plan_experiments"]:
+        if "exp2" in self.params.plan_experiments:
             c["exp2 uses the table as temporary support (Sec. VI-B)"] = self.experiments.get("exp2", {}).get("uses_table", False)
-        for name in self.params["execute_experiments"]:
+        for name in self.params.execute_experiments:
             e = self.experiments.get(name, {})
             ex = e.get("execution")
             c[f"{name}: executed in SAPIEN, outcome measured"] = bool(ex) and np.isfinite(ex["position_error_m"])
@@ -378,7 +387,7 @@ class Results:
             "observed yaw, and a put-down's descent turns the held lying can back onto the plan; Exp 2 then "
             "completes. What remains is the last release: opening on the lying can pushes it about 3.6 cm and "
             "turns it 10 deg. "
-            f"Beyond the paper, the monitor closes the loop on the outcome (up to {self.params.get('recoveries', 0)} "
+            f"Beyond the paper, the monitor closes the loop on the outcome (up to {self.params.recoveries} "
             "times per run): a run that ends off the target, or that it stopped at a drop (the robot then opens its "
             "hands and goes home), is re-planned from the observed pose and the re-place runs on in the same scene. "
             "The semantic state does not see where in its workspace the object lies, so a re-place onto the target "
@@ -507,9 +516,6 @@ def _robustness(db_path: Path, params: Params, experiments: dict, progress: bool
 
     from pacman_lab.sim.batch import map_in_processes
 
-    unknown = sorted(set(params.robustness_experiments) - set(EXPERIMENTS))
-    if unknown:
-        raise ValueError(f"Params.robustness_experiments names unknown experiments {unknown}; known: {sorted(EXPERIMENTS)}")
     # the main run counts as its seed's run when it tried to execute the experiment (a plan or
     # script that failed there counts as a failed run, as for the other seeds); else it is rerun
     tried = [n for n in params.robustness_experiments if n in params.execute_experiments and n in experiments]
@@ -537,10 +543,11 @@ def _release_yield_force() -> str:
 
 
 # ------------------------------------------------------------------------------------------
-def _fig4_part(out: Path | None, costs: ArcCosts, res: Results, tmpdir: Path) -> None:
+def _fig4_part(costs: ArcCosts, tmpdir: Path) -> tuple[dict, object]:
+    """Figs 4-8: the example database, its graph, the two Dijkstra plans (each verified step by
+    step) and the database's validation errors. Returns (record, the database snapshot)."""
     path = builders.build_fig4(tmpdir / "fig4.sqlite")
     snap = database.load(path)
-    res._snap4 = snap
     G = graph.build_graph(snap, costs)
     f4 = {"nodes": G.number_of_nodes(), "arcs": G.number_of_edges(), "db_counts": database.Database.open(path).counts()}
     for key, (s, t) in (("fig7", FIG7), ("fig8", FIG8)):
@@ -573,10 +580,10 @@ def _fig4_part(out: Path | None, costs: ArcCosts, res: Results, tmpdir: Path) ->
             v[label] = True
     db.close()
     f4["validation"] = v
-    res.fig4 = f4
+    return f4, snap
 
 
-def _random_part(params: Params, costs: ArcCosts, res: Results) -> None:
+def _random_part(params: Params, costs: ArcCosts) -> dict:
     rng = np.random.default_rng(params.seed)
     q = mism = 0
     t0 = time.perf_counter()
@@ -593,21 +600,21 @@ def _random_part(params: Params, costs: ArcCosts, res: Results) -> None:
                 got = None
             q += 1
             mism += int(got != ref)
-    res.random_check = {"databases": params.random_databases, "queries": q, "mismatches": mism,
-                        "time_s": time.perf_counter() - t0}
+    return {"databases": params.random_databases, "queries": q, "mismatches": mism,
+            "time_s": time.perf_counter() - t0}
 
 
-def _quality_part(res: Results) -> None:
-    """Beyond the paper: a poor-quality table top grasp (g1) is avoided in the Fig. 8 tie."""
+def _quality_part(snap) -> dict:
+    """Beyond the paper: a poor-quality table top grasp (g1) of the Fig. 4 database ``snap`` is
+    avoided in the Fig. 8 tie."""
     import dataclasses
 
-    snap = res._snap4
     db = dataclasses.replace(snap, grasps=dict(snap.grasps))
     db.grasps[1] = dataclasses.replace(db.grasps[1], quality=0.1)
     costs = ArcCosts(quality=2.0)
     p = planner.plan(graph.build_graph(db, costs), *FIG8)
-    res.quality = {"plan": [str(s) for s in p.states], "cost": p.cost,
-                   "avoided": all(s.g != 1 for s in p.states[1:-1]) and not rs.check_plan_stepwise(db, p.states, p.cost, costs)}
+    return {"plan": [str(s) for s in p.states], "cost": p.cost,
+            "avoided": all(s.g != 1 for s in p.states[1:-1]) and not rs.check_plan_stepwise(db, p.states, p.cost, costs)}
 
 
 def _behaviour(db, plan_states) -> list[str]:
@@ -651,19 +658,19 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> Resul
     from .robot import VitoPlanner
 
     t_all = time.perf_counter()
-    res = Results(params=asdict(params))
+    timings, experiments, scenes = {}, {}, {}
     costs = ArcCosts(params.type1_weight, params.type2_weight)
     log = print if progress else (lambda *a, **k: None)
     with tempfile.TemporaryDirectory() as td:
         tmp = Path(out) if out is not None else Path(td)
         tmp.mkdir(parents=True, exist_ok=True)
         t = time.perf_counter()
-        _fig4_part(out, costs, res, tmp)
-        _random_part(params, costs, res)
-        _quality_part(res)
-        res.timings["fig4_and_random_s"] = time.perf_counter() - t
-        log(f"[A.6] Fig. 4-8 done; random databases: {res.random_check['mismatches']} mismatches "
-            f"in {res.random_check['queries']} queries")
+        fig4, snap4 = _fig4_part(costs, tmp)
+        random_check = _random_part(params, costs)
+        quality = _quality_part(snap4)
+        timings["fig4_and_random_s"] = time.perf_counter() - t
+        log(f"[A.6] Fig. 4-8 done; random databases: {random_check['mismatches']} mismatches "
+            f"in {random_check['queries']} queries")
 
         # experiment database
         t = time.perf_counter()
@@ -671,10 +678,10 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> Resul
                                                sr_joints=params.hand_sr_joints)
         db_path, rep = experiment_db.build_experiment_db(tmp / "experiment.sqlite", dbp, progress=progress)
         snap = database.load(db_path)
-        res._snapx = snap
-        res.experiment_db = {"grasps": len(snap.grasps), "transitions": len(snap.transitions),
-                             **{k: v for k, v in rep.items() if k != "rejected"}, "rejected": [list(r) for r in rep["rejected"]]}
-        res.timings["experiment_db_s"] = time.perf_counter() - t
+        experiment_db_rec = {"grasps": len(snap.grasps), "transitions": len(snap.transitions),
+                             **{k: v for k, v in rep.items() if k != "rejected"},
+                             "rejected": [list(r) for r in rep["rejected"]]}
+        timings["experiment_db_s"] = time.perf_counter() - t
         log(f"[A.6] experiment database: {len(snap.grasps)} grasps, {len(snap.transitions)} transitions")
 
         robot = VitoPlanner(seed=params.seed, sr_joints=params.hand_sr_joints)
@@ -682,11 +689,11 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> Resul
         for name in params.plan_experiments:
             e, r = _plan_and_execute(name, snap, G, robot, params, params.seed, name in params.execute_experiments,
                                      params.record_animation, log)
-            res.experiments[name] = e
+            experiments[name] = e
             if r is None:
                 continue
             if r.html:
-                res._scenes[name] = r.html
+                scenes[name] = r.html
             log(f"[A.6] {name}: object {100 * r.position_error:.1f} cm / {np.rad2deg(r.angle_error):.0f} deg from target "
                 f"({'success' if r.success else 'failure'}), {r.sim_time:.0f} s simulated in {r.wall_time:.0f} s")
             if r.monitor_events and params.monitor_replan and not r.recoveries:
@@ -703,46 +710,43 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> Resul
                     e["replan_from_observed"] = f"no plan from the observed pose ({err})"
                 log(f"[A.6] {name}: monitor re-plan: {e['replan_from_observed']}")
         t = time.perf_counter()
-        res.robustness = _robustness(db_path, params, res.experiments, progress)
-        res.timings["robustness_s"] = time.perf_counter() - t
-    res.timings["total_s"] = time.perf_counter() - t_all
-    _make_figures(res)
+        robustness = _robustness(db_path, params, experiments, progress)
+        timings["robustness_s"] = time.perf_counter() - t
+    timings["total_s"] = time.perf_counter() - t_all
+    res = Results(params=params, fig4=fig4, random_check=random_check, experiment_db=experiment_db_rec,
+                  experiments=experiments, quality=quality, robustness=robustness, timings=timings,
+                  _figs=_make_figures(snap4, fig4, snap, experiments), _scenes=scenes)
     if out is not None:
+        # a record to read: whatever JSON cannot hold is written as its text
         Path(out, "handoff_results.json").write_text(json.dumps(res.to_dict(), indent=1, default=str))
     return res
 
 
-def _clean(d):
-    if isinstance(d, dict):
-        return {k: _clean(v) for k, v in d.items() if not str(k).startswith("_")}
-    if isinstance(d, (list, tuple)):
-        return [_clean(v) for v in d]
-    return d
-
-
-def _make_figures(res: Results) -> None:
+def _make_figures(snap, fig4: dict, snapx, experiments: dict) -> dict:
+    """The figures of a run: Fig. 5 (the Fig. 4 database ``snap``), Figs 7-8 (its plans in
+    ``fig4``), each experiment's plan on the experiment database ``snapx`` and its object track."""
     import matplotlib.pyplot as plt
 
-    snap = res._snap4
+    figs = {}
     G = graph.build_graph(snap)
     fig, ax = plt.subplots(figsize=(9, 6))
     graph.draw_graph(G, snap, ax=ax, title="Fig. 5: graph of the Fig. 4 database")
-    res._figs["fig5_graph"] = fig
+    figs["fig5_graph"] = fig
     for key, cap in (("fig7", "Fig. 7: Dijkstra, the table avoided"), ("fig8", "Fig. 8: Dijkstra, the table used")):
-        p = res.fig4[key]["_plan"]
+        p = fig4[key]["_plan"]
         fig, ax = plt.subplots(figsize=(9, 6))
         graph.draw_graph(G, snap, ax=ax, path=p.states, endpoints=(p.states[0], p.states[-1]), title=cap)
-        res._figs[f"{key}_plan"] = fig
-    if res._snapx is not None:
-        Gx = graph.build_graph(res._snapx)
-        for name, e in res.experiments.items():
+        figs[f"{key}_plan"] = fig
+    if snapx is not None:
+        Gx = graph.build_graph(snapx)
+        for name, e in experiments.items():
             if "_cp" not in e:
                 continue
             p = e["_cp"].plan
             fig, ax = plt.subplots(figsize=(11, 8))
-            graph.draw_graph(Gx, res._snapx, ax=ax, path=p.states, endpoints=(p.states[0], p.states[-1]),
+            graph.draw_graph(Gx, snapx, ax=ax, path=p.states, endpoints=(p.states[0], p.states[-1]),
                              title=f"{name}: semantic plan on the experiment database")
-            res._figs[f"{name}_plan"] = fig
+            figs[f"{name}_plan"] = fig
             tr = e.get("_track")
             if tr:
                 a = np.array(tr)
@@ -756,4 +760,5 @@ def _make_figures(res: Results) -> None:
                 ax.set_ylabel("object position (m)")
                 ax.set_title(f"{name}: cylinder in SAPIEN (dotted: target)")
                 ax.legend()
-                res._figs[f"{name}_object_track"] = fig
+                figs[f"{name}_object_track"] = fig
+    return figs

@@ -22,6 +22,8 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from pacman_lab.core.interface import ParamGroup, param
+
 from . import builders
 from .builders import pose_mat
 from .conversion import CartesianPlan, held_palm_pose, palm_pose
@@ -388,134 +390,114 @@ def homing_segments(robot: VitoPlanner, q: np.ndarray, closed: list[int], T_obj:
 # ------------------------------------------------------------------------------------------
 # SAPIEN
 # ------------------------------------------------------------------------------------------
-@dataclass
-class ExecParams:
+def _axis_pair(v) -> bool:
+    """Two distinct palm-frame axes (``ExecParams.release_shake_axes``)."""
+    return isinstance(v, tuple) and len(v) == 2 and len(set(v)) == 2 and all(a in (0, 1, 2) for a in v)
+
+
+@dataclass(frozen=True)
+class ExecParams(ParamGroup):
     """Execution knobs. ``dt`` is the control period (arm targets); PhysX steps at
     ``dt / ceil(dt / max_physics_dt)`` with the A.1 trial's solver settings, because the grasp
     holds only there: the A.1 harness lost every cup grasp at 5 ms steps and kept them at 2 ms
     with 20 position iterations (``softhand_grasping.physics``), and a 4 ms step with 10
-    iterations dropped the cylinder here on the first lift (measured, see ``execute``)."""
+    iterations dropped the cylinder here on the first lift (measured, see ``execute``). The release
+    knobs were tuned on Experiments 1 and 2 in paper mode, whose outcomes are chaotic in each of
+    them (the measurements behind each default are in this file's history)."""
 
-    dt: float = 1.0 / 250.0  # s, control period
-    max_physics_dt: float = 1.0 / 500.0  # s
-    solver_position_iterations: int = 20
-    solver_velocity_iterations: int = 2
-    joint_speed: float = 0.8  # rad/s, arm joint speed along a path
-    joint_accel: float = 0.4  # rad/s^2, arm joint acceleration (trapezoidal profile, ``time_scale``)
-    # s of synergy ramp for a closure. A slower ramp on a pick from the table does not push the
-    # lying can less (measured, exp2 paper, without the turned approach: right pick 2.3 cm at 1.5
-    # s, 2.3 at 3 s, 2.4 at 5 s; left pick 4.9 / 5.2 / 6.0 cm): the push is geometric
-    close_time: float = 1.5
-    # s of synergy ramp down for an opening. The release on the table is chaotic (the index and
-    # little fingers swing into the can, see ``release_shake``): exp1's final error was 12.7 /
-    # 3.7 / 12.5 / 42.5 cm at 0.02 / 0.3 / 0.6 / 1.5 s (fixed seed, measured); 0.3 s is the best seen
-    open_time: float = 0.3
-    # the abduction joints follow the synergy down only once the flexion joints are open: with
-    # one ramp for all, the free (not touching) index and little fingers swing into the can
-    # while still curled and pinch it (see ``release_shake``). Off: exp1 still ends with the can
-    # tipped (11.6 cm vs 10.9 cm; the index finger stays curled at 0.4-0.5 rad, measured)
-    open_abduction_last: bool = False
-    open_wait_max: float = 2.0  # s an opening may wait for the fingers to be open (``open_tol``)
-    open_tol: float = 0.15  # rad, every finger joint below this: the hand is open
-    place_search: float = 0.02  # m a put-down may go on below the planned pose until the object touches the table
-    place_step: float = 0.002  # m per step of that search
-    place_correct_max: float = 0.04  # m: a put-down's descent is shifted by the can's observed in-hand offset up to this
-    # m the palm rises before a put-down's opening; off: it made exp1 worse (final 18 / 9 cm at
-    # 5 / 12 mm, against 42.5 cm without, measured), the grip lifts the can and the fingers re-grip it
-    release_lift: float = 0.0
-    # N: a put-down's opening (``yielding_open``) first eases the palm up until the table carries no
-    # more than the can's weight (``release_ease_*``), then, during the synergy ramp, the palm
-    # yields in the horizontal plane to the push of the opening fingers on the can (the sum of
-    # their contact normal forces; palm, knuckles and friction left out, so that the palm's own
-    # drag does not steer it) when it exceeds this: a straight step of ``release_yield_step``
-    # while the ramp pauses, up to ``release_yield_max``. An open finger whose rest pose lies
-    # inside the can otherwise pushes it away (the thumb on the lying can, exp2) or pinches it
-    # (the index and little fingers around the standing can, abduction springs, 4 N each: exp1),
-    # and the retreat lifts it. Measured, paper mode (fixed scripts), exp1 final: 1.0 cm / 0 deg
-    # (9.0 cm / 7 deg without), hand clear of the can after the opening, no retreat retry; 1.9 /
-    # 1.4 cm at open_time 0.25 / 0.4. Ease alone (release_yield_max 0): 1.3 / 9.6 cm / 11.7 m at
-    # open_time 0.3 / 0.25 / 0.4; yield alone (release_ease_max 0): the can flung 84 cm. The net
-    # contact force (friction included) instead of the normals: 0.7 to 8.5 cm over 1-2.5 N and
-    # 3-5 mm steps. exp2 not solved: its first put-down ends 2.0 cm / 14 deg off (2.2 cm / 10 deg
-    # without) and the left side grasp still loses the can on the lift (34.9 cm / 49 deg, monitor
-    # stop; 29.9 cm / 53 deg without). 0: off (plain ramp).
-    release_yield_force: float = 1.5
-    release_yield_step: float = 0.004  # m
-    release_yield_every: int = 5  # control periods (dt) between two reads of the fingers' push: 20 ms
-    release_yield_max: float = 0.04  # m
-    # m the palm may rise first, in steps of ``release_ease_step`` (see ``yielding_open``). Exp 2's
-    # outcome is chaotic in every release knob (paper, seed 0, the fixed script; final 3.7 cm /
-    # 11 deg as set): release_ease_max 0 / 0.005 / 0.01 / 0.03 m 2.4 / 4.2 / 3.8 / 3.7 cm;
-    # release_ease_step 0.5 / 2 mm 3.8 cm; release_yield_force 0 / 3 N 4.4 / 3.7 cm;
-    # open_abduction_last 3.6 cm / 9 deg; release_press 0 4.8 cm; release_yield_step 2 mm 4.4 cm
-    # (dropped at segment 14); release_yield_max 0, open_time 0.15 / 0.6 / 1.0 s, release_shake 0
-    # or release_yield_every 3: the can lost at the left pick (segment 12, 29-30 cm). Ease 0 is
-    # not kept: 2.4 cm is still off, and it flung exp1's can 84 cm (above).
-    release_ease_max: float = 0.02
-    release_ease_step: float = 0.001  # m
-    release_yield_extra: float = 0.3  # s the palm goes on yielding after the ramp (the fingers still open)
-    retreat_speed: float = 0.8  # rad/s joint speed of a retreat (0.1 did not help: 18.9 cm, measured)
-    # palm-frame axes of the shake (``shake``): x is the palm normal, so (0, 1) strokes along the
-    # normal and across the palm, (1, 2) in the palm's plane. (1, 2) measured, exp1: the opening
-    # leaves the can 1.1 cm off instead of 4.5 cm but the pinch still lifts it (9.8 cm final,
-    # without ``release_yield_force``); 1.7 cm with it, against 1.0 cm with (0, 1). Kept at (0, 1).
-    release_shake_axes: tuple = (0, 1)
-    release_shake: float = 0.01  # m amplitude of the palm's shake after a put-down's opening (fingers still curled)
-    release_press: float = 0.003  # m the palm goes down onto the can during that shake
-    release_guard: float = 0.01  # m: a put-down's retreat stops when the can rises or slides this much ...
-    release_guard_tilt_deg: float = 5.0  # ... or tips this much with the hand, ...
-    release_retries: int = 2  # ... goes back down, shakes and tries again this many times
-    regrasp_tol: float = 0.003  # m: an approach is shifted onto the observed object beyond this offset
-    regrasp_max: float = 0.05  # m: ... and up to this one (beyond: the monitor's business)
-    # deg: the approach onto a lying can is also turned about the vertical by the can's observed
-    # yaw off the plan, between regrasp_yaw_min_deg and this (0: off, translation only; if the
-    # IK fails, 3/4, 1/2, 1/4 of the turn, then none). Measured, exp2 (paper): the first
-    # put-down leaves the can 2.0 cm / ~12 deg yawed; the left side grasp with the shift only
-    # pushed it off while closing and lost it on the lift (34.9 cm / 49 deg, monitor stop);
-    # turned by 4 deg: 35.8 cm (lost), 6: 3.9 cm / 48 deg (dropped in the carry), 8: 4.1 cm /
-    # 20 deg, 10: 3.5 / 22 (both complete), the full turn fails the IK (at 3/4: -8.8 deg,
-    # 4.4 cm / 18 deg, complete). Exp 1 (upright can: no turn) unchanged at 1.0 cm.
-    regrasp_yaw_max_deg: float = 30.0
-    regrasp_yaw_min_deg: float = 2.0
-    # deg: a put-down's descent is also turned about the vertical through the held lying can by
-    # its observed yaw off the plan, up to this (0: off). Measured, exp2 (paper, with the turned
-    # approach): the can held 11 deg off the plan is put down aligned (descent turned -10.4
-    # deg); final 3.7 cm / 11 deg instead of 4.4 cm / 18 deg (the rest: the release pushes the
-    # can 3.6 cm / 10 deg as the hand opens). Exp 1 unchanged (1.0 cm / 0 deg).
-    place_correct_yaw_max_deg: float = 30.0
-    # beyond the paper: a put-down by a hand that has put the can down before aims short by the
-    # horizontal push its last release gave the can (from the end of the descent to the end of the
-    # retreat), expressed in the palm frame of that put-down and turned into the new one. The push
-    # repeats there: exp2's left releases (paper, seed 0) moved the lying can 3.7 cm along +y and,
-    # with the palm turned round in a re-place, 3.5 cm along -y, both (-1.5, -0.9, 3.3) /
-    # (-1.4, -0.4, 3.2) cm in the palm frame. Only re-places put down twice with one hand here.
-    # Measured (paper, re-places on): exp2 seed 0 ends 0.7 cm / 8 deg with it (3.4 cm / 4 deg
-    # without), seed 3 0.8 cm / 9 deg (1.0 cm / 13 deg).
-    # "lying": for a lying can only; "all": also a standing one (exp1 seeds 1, 2: 0.5, 0.6 cm
-    # instead of 1.4, 1.4), which it tipped in two others (seeds 3, 4: 10.5 and 14.1 cm, tipped
-    # 90 deg; without it 1.7 and 1.9 cm); "off".
-    release_learning: str = "lying"
-    settle_time: float = 0.3  # s after each segment
-    arm_stiffness: float = 3000.0  # N m / rad (position-controlled LWR)
-    arm_damping: float = 150.0
-    # kg m^2 on each finger joint (the actuation's reflected inertia; A.1 uses 1e-5, see
-    # ``softhand_grasping.physics.PhysicsParams.joint_armature``); 0: none. The grasps, closures
-    # and releases here were tuned without it: 1e-5 (paper scripts, measured) lost the lying can
-    # at exp2's first close (7.2 cm off, stopped) and left exp1 12.3 cm off (was 1.0 cm)
-    hand_joint_armature: float = 0.0
-    friction: float = 1.0
-    object_mass: float = 0.25  # kg
-    object_angular_damping: float = 20.0  # 1/s (rolling resistance, see ``_add_cylinder``)
-    record_every: int = 25  # steps between animation frames
-    slip_tol: float = 0.05  # m: monitor threshold on the object's deviation from the expected pose
-    goal_tol: float = 0.02  # m: the object ends within this of the target (success) ...
-    goal_tol_deg: float = 10.0  # ... and its axis within this angle
-    recoveries: int = 0  # re-places (``execute``'s ``recover``) when a script ends with the object off its target
-    recovery_plan_time: float = 5.0  # s per RRT-Connect query of the way home after a drop (``homing_segments``)
+    dt: float = param(1.0 / 250.0, lo=0.0, lo_open=True, unit="s", doc="control period")
+    max_physics_dt: float = param(1.0 / 500.0, lo=0.0, lo_open=True, unit="s",
+                                  doc="largest PhysX step (the grasp holds at 2 ms, see above)")
+    solver_position_iterations: int = param(20, lo=1, doc="TGS position iterations (the A.1 trial's)")
+    solver_velocity_iterations: int = param(2, lo=0, doc="TGS velocity iterations (the A.1 trial's)")
+    joint_speed: float = param(0.8, lo=0.0, lo_open=True, unit="rad/s", doc="arm joint speed along a path")
+    joint_accel: float = param(0.4, lo=0.0, lo_open=True, unit="rad/s^2",
+                              doc="arm joint acceleration (trapezoidal profile, ``time_scale``)")
+    close_time: float = param(1.5, lo=0.0, lo_open=True, unit="s",
+                             doc="synergy ramp of a closure (a slower one pushed the lying can as much: the push is "
+                                 "geometric)")
+    open_time: float = param(0.3, lo=0.0, lo_open=True, unit="s",
+                            doc="synergy ramp down of an opening (the release is chaotic; 0.3 s left exp1 closest)")
+    open_abduction_last: bool = param(False, choices=(False, True),
+                                     doc="abduction joints follow the synergy down only once the flexion joints are "
+                                         "open")
+    open_wait_max: float = param(2.0, lo=0.0, unit="s",
+                                doc="an opening may wait for the fingers to be open (``open_tol``)")
+    open_tol: float = param(0.15, lo=0.0, lo_open=True, unit="rad",
+                           doc="every finger joint below this: the hand is open")
+    place_search: float = param(0.02, lo=0.0, unit="m",
+                               doc="a put-down may go on below the planned pose until the object touches the table")
+    place_step: float = param(0.002, lo=0.0, lo_open=True, unit="m", doc="per step of that search")
+    place_correct_max: float = param(0.04, lo=0.0, unit="m",
+                                    doc="a put-down's descent is shifted by the can's observed in-hand offset up to "
+                                        "this")
+    release_lift: float = param(0.0, lo=0.0, unit="m",
+                               doc="palm rise before a put-down's opening (0: off; a rise let the fingers re-grip "
+                                   "the can)")
+    release_yield_force: float = param(1.5, lo=0.0, unit="N",
+                                      doc="finger push on the can above which the opening palm yields sideways "
+                                          "(yielding_open; 0: plain ramp)")
+    release_yield_step: float = param(0.004, lo=0.0, lo_open=True, unit="m", doc="one yielding step of the palm")
+    release_yield_every: int = param(5, lo=1, unit="control periods",
+                                    doc="between two reads of the fingers' push (5: 20 ms)")
+    release_yield_max: float = param(0.04, lo=0.0, unit="m", doc="the palm yields at most this far")
+    release_ease_max: float = param(0.02, lo=0.0, unit="m",
+                                   doc="palm rise allowed while easing the can's weight onto the table before "
+                                       "opening (yielding_open)")
+    release_ease_step: float = param(0.001, lo=0.0, lo_open=True, unit="m", doc="one easing step of the palm")
+    release_yield_extra: float = param(0.3, lo=0.0, unit="s",
+                                      doc="the palm goes on yielding after the ramp (the fingers still open)")
+    retreat_speed: float = param(0.8, lo=0.0, lo_open=True, unit="rad/s",
+                                doc="joint speed of a retreat (0.1 did not help: 18.9 cm, measured)")
+    release_shake_axes: tuple = param((0, 1), check=_axis_pair, text="two distinct palm-frame axes out of 0, 1, 2",
+                                     doc="palm-frame axes of the shake after an opening ((0, 1): normal and across)")
+    release_shake: float = param(0.01, lo=0.0, unit="m",
+                                doc="amplitude of the palm's shake after a put-down's opening (fingers still curled)")
+    release_press: float = param(0.003, lo=0.0, unit="m", doc="the palm goes down onto the can during that shake")
+    release_guard: float = param(0.01, lo=0.0, lo_open=True, unit="m",
+                                doc="a put-down's retreat stops when the can rises or slides this much ...")
+    release_guard_tilt_deg: float = param(5.0, lo=0.0, hi=180.0, lo_open=True, unit="deg",
+                                         doc="... or tips this much with the hand, ...")
+    release_retries: int = param(2, lo=0, doc="... goes back down, shakes and tries again this many times")
+    regrasp_tol: float = param(0.003, lo=0.0, unit="m",
+                              doc="an approach is shifted onto the observed object beyond this offset")
+    regrasp_max: float = param(0.05, lo=0.0, unit="m", doc="... and up to this one (beyond: the monitor's business)")
+    regrasp_yaw_max_deg: float = param(30.0, lo=0.0, hi=180.0, unit="deg",
+                                      doc="largest turn of an approach onto a lying can by its observed yaw (0: off)")
+    regrasp_yaw_min_deg: float = param(2.0, lo=0.0, hi=180.0, unit="deg", doc="smallest such turn")
+    place_correct_yaw_max_deg: float = param(30.0, lo=0.0, hi=180.0, unit="deg",
+                                            doc="largest turn of a put-down by the held can's observed yaw (0: off)")
+    release_learning: str = param("lying", choices=("off", "lying", "all"),
+                                 doc="aim a repeat put-down short by the last release's push: lying cans, all, or "
+                                     "off")
+    settle_time: float = param(0.3, lo=0.0, unit="s", doc="settling after each segment")
+    arm_stiffness: float = param(3000.0, lo=0.0, lo_open=True, unit="N m/rad",
+                                 doc="position-controlled LWR joint stiffness")
+    arm_damping: float = param(150.0, lo=0.0, unit="N m s/rad", doc="position-controlled LWR joint damping")
+    hand_joint_armature: float = param(0.0, lo=0.0, unit="kg m^2",
+                                      doc="per finger joint (A.1 uses 1e-5; the scripts were tuned without and lose "
+                                          "the can with it)")
+    friction: float = param(1.0, lo=0.0, doc="hand and object")
+    object_mass: float = param(0.25, lo=0.0, lo_open=True, unit="kg", doc="the experiments' cylinder")
+    object_angular_damping: float = param(20.0, lo=0.0, unit="1/s", doc="rolling resistance (see ``_add_cylinder``)")
+    record_every: int = param(25, lo=1, unit="steps", doc="steps between animation frames")
+    slip_tol: float = param(0.05, lo=0.0, lo_open=True, unit="m",
+                           doc="monitor threshold on the object's deviation from the expected pose")
+    goal_tol: float = param(0.02, lo=0.0, lo_open=True, unit="m",
+                           doc="the object ends within this of the target (success) ...")
+    goal_tol_deg: float = param(10.0, lo=0.0, hi=180.0, lo_open=True, unit="deg",
+                               doc="... and its axis within this angle")
+    recoveries: int = param(0, lo=0,
+                           doc="re-places (``execute``'s ``recover``) when a script ends with the object off its "
+                               "target")
+    recovery_plan_time: float = param(5.0, lo=0.0, lo_open=True, unit="s",
+                                     doc="per RRT-Connect query of the way home after a drop (``homing_segments``)")
 
-    def __post_init__(self):
-        if self.release_learning not in ("off", "lying", "all"):
-            raise ValueError(f"ExecParams.release_learning must be 'off', 'lying' or 'all', not {self.release_learning!r}")
+    def validate(self) -> None:
+        super().validate()
+        if self.regrasp_tol > self.regrasp_max:
+            raise ValueError(f"ExecParams.regrasp_tol = {self.regrasp_tol!r}: must be at most regrasp_max = "
+                             f"{self.regrasp_max!r} (the shifted approaches lie between them)")
 
 
 @dataclass

@@ -14,6 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
+from pacman_lab.core.interface import ChapterParams, param
+from pacman_lab.core.report import to_jsonable
 from pacman_lab.core.runcache import cached_run
 from pacman_lab.sim.batch import map_in_processes
 
@@ -42,24 +44,32 @@ def _default_seed():
     return DEFAULT_SEED
 
 
+def _is(cls: type, doc: str):
+    return param(default_factory=cls, check=lambda v: isinstance(v, cls), text=f"a {cls.__name__}", doc=doc)
+
+
 @dataclass(frozen=True)
-class Params:
+class Params(ChapterParams):
     """Every knob of the chapter.  The Sec. VI example (geometry, K_q, K_c, epsilon, obstacle,
     start, goal) is :class:`HandProblem`, fixed for both modes; modes differ in counts only."""
-    seed: int = field(default_factory=_default_seed)
-    problem: HandProblem = field(default_factory=HandProblem)
-    planner: PlannerConfig = field(default_factory=PlannerConfig)
-    main_iters: int = 3000            # iterations of the main soft-RRT* run (Figs 8-9, any-time)
-    free_iters: int = 1500            # iterations of the obstacle-free reference run
-    budget: float = 20.0              # s CPU per planner run in the comparison (same for all)
-    n_seeds: int = 10                 # seeds per planner in the comparison
-    planners: tuple = PLANNERS
-    rho_epsilons: tuple = (0.1, 0.2, 0.5, 1.0, 2.0, 5.0)   # N, epsilon values of the rho sweep (eq. 1)
-    rho_samples: int = 4000           # proposals per (epsilon, sampler)
-    n_snapshots: int = 10             # Fig. 9 panels (a)-(j)
-    execution: ExecConfig = field(default_factory=ExecConfig)
-    execute: bool = True              # run Sec. V in SAPIEN
-    workers: int = 2                  # processes running the comparison side by side
+    seed: int = param(default_factory=_default_seed, lo=0, integer=True, doc="root of every random stream (core.seeds)")
+    problem: HandProblem = _is(HandProblem, "the Sec. VI example: geometry, K_q, K_c, epsilon, obstacle, start, goal")
+    planner: PlannerConfig = _is(PlannerConfig, "RRT* knobs, the same for every planner compared")
+    main_iters: int = param(3000, lo=1, doc="iterations of the main soft-RRT* run (Figs 8-9, any-time)")
+    free_iters: int = param(1500, lo=1, doc="iterations of the obstacle-free reference run")
+    budget: float = param(20.0, lo=0.0, lo_open=True, unit="s CPU",
+                          doc="per planner run in the comparison (the same for all)")
+    n_seeds: int = param(10, lo=1, doc="seeds per planner in the comparison (enough for stable medians)")
+    planners: tuple = param(PLANNERS, each=True, nonempty=True, choices=PLANNERS,
+                            text="a non-empty tuple of " + ", ".join(repr(p) for p in PLANNERS),
+                            doc="planners compared on the same problem, budget and seeds")
+    rho_epsilons: tuple = param((0.1, 0.2, 0.5, 1.0, 2.0, 5.0), each=True, nonempty=True, lo=0.0, lo_open=True,
+                                unit="N", doc="epsilon values of the rho sweep (eq. 1)")
+    rho_samples: int = param(4000, lo=1, doc="proposals per (epsilon, sampler)")
+    n_snapshots: int = param(10, lo=1, doc="Fig. 9 panels (a)-(j)")
+    execution: ExecConfig = _is(ExecConfig, "Sec. V execution in SAPIEN: step, speeds, force controller")
+    execute: bool = param(True, choices=(False, True), doc="run Sec. V in SAPIEN")
+    workers: int = param(2, lo=1, doc="processes running the comparison side by side")
 
     @classmethod
     def paper(cls) -> "Params":
@@ -75,7 +85,7 @@ class Params:
 
 @dataclass
 class Results:
-    params: dict
+    params: Params
     problem: dict
     rho: list                 # acceptance-rate records (eq. 1)
     main: dict                # main soft-RRT* run (PlanResult.to_dict without the tree)
@@ -125,7 +135,7 @@ class Results:
         return out
 
     def to_dict(self) -> dict:
-        return {"params": self.params, "problem": self.problem, "rho": self.rho, "main": self.main,
+        return {"params": to_jsonable(self.params), "problem": self.problem, "rho": self.rho, "main": self.main,
                 "tree_edge_max_C": self.tree_edge_max_C, "path": self.path,
                 "fine_max_C": self.fine_max_C, "free_run": self.free_run,
                 "comparison": self.comparison, "summary": self.summary(),
@@ -164,7 +174,7 @@ class Results:
                 round(proj["t_ratio_to_soft"], 3) if np.isfinite(proj["t_ratio_to_soft"])
                 else "projection: no solution in the median run",
                 note=f"cost ratio {proj['cost_ratio_to_soft']:.3f}; "
-                f"{self.params['n_seeds']} seeds, {self.params['budget']} s CPU each"))
+                f"{self.params.n_seeds} seeds, {self.params.budget} s CPU each"))
         return out
 
     def tables(self) -> dict:
@@ -248,8 +258,8 @@ class Results:
             p = s["projection RRT*"]
             verdict = "faster" if p["t_ratio_to_soft"] > 1 else "not faster"
             lines.append(
-                f"* Relaxing vs projecting (same RRT* core, same C(q), {self.params['n_seeds']} seeds, "
-                f"{self.params['budget']} s CPU): time to first solution ratio projection/relaxed "
+                f"* Relaxing vs projecting (same RRT* core, same C(q), {self.params.n_seeds} seeds, "
+                f"{self.params.budget} s CPU): time to first solution ratio projection/relaxed "
                 f"{p['t_ratio_to_soft']:.2f} (relaxed is {verdict}), cost ratio {p['cost_ratio_to_soft']:.2f}. "
                 "A projection costs several equilibrium solves (Newton on eq. 2-5 plus the implicit-function "
                 "gradient), a relaxed check one; but the relaxed planner explores a 4-D shell rather than the "
@@ -304,7 +314,7 @@ class Results:
         ax.legend(fontsize=7, loc="lower right")
         figs["fig8_normal_forces"] = fig
         # Fig. 9 analogue: snapshots
-        n = self.params["n_snapshots"]
+        n = self.params.n_snapshots
         idx = np.linspace(0, len(sarc) - 1, n).round().astype(int)
         cols = 5
         rows = int(np.ceil(n / cols))
@@ -484,7 +494,6 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> Resul
     """Run the chapter (see module docstring); ``out`` receives the meshcat scene if given."""
     import os
     os.environ.setdefault("OMP_NUM_THREADS", "1")
-    from pacman_lab.core.report import to_jsonable
     from pacman_lab.core.seeds import rng
 
     def say(msg):
@@ -587,9 +596,9 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> Resul
         for k, v in scenes.items():
             (sd / f"{k}.html").write_text(v)
     timings["total_cpu"] = time.process_time() - t_all
-    res = Results(params=to_jsonable(params), problem=to_jsonable(P), rho=rho, main=to_jsonable(main_d),
+    res = Results(params=params, problem=to_jsonable(P), rho=rho, main=to_jsonable(main_d),
                   tree_edge_max_C=main.edge_max_C[1:].tolist(), path=to_jsonable(path),
                   fine_max_C=float(np.max(fine.C)), free_run=to_jsonable(free_d),
-                  comparison=to_jsonable(comp), execution=to_jsonable(execution), timings=timings)
-    res._scenes = scenes
+                  comparison=to_jsonable(comp), execution=to_jsonable(execution), timings=timings,
+                  _scenes=scenes)
     return res

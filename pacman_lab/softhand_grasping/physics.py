@@ -11,6 +11,7 @@ from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
+from pacman_lab.core.interface import ParamGroup, param
 from pacman_lab.core.paper_values import A1
 
 __all__ = ["PhysicsParams"]
@@ -19,7 +20,7 @@ _P = A1["protocol"]
 
 
 @dataclass(frozen=True)
-class PhysicsParams:
+class PhysicsParams(ParamGroup):
     """Physics of one grasp trial (A.1 Sec. V).
 
     Hand model, time and solver (chosen by measurement; benchmarks/bench_softhand_fidelity.py,
@@ -97,40 +98,51 @@ class PhysicsParams:
         was ejected (first strategy's failure mode).
     """
 
-    dt: float = 1.0 / 250.0  # s
-    solver_position_iterations: int = 20
-    solver_velocity_iterations: int = 2
-    contact_offset: float = 0.002  # m
-    phase1: float = _P["phase1_duration"].value  # s (3 s)
-    phase2: float = _P["phase2_duration"].value  # s (2 s)
-    eta_max: float = 3.0  # Nm
-    ramp: float = 1.5  # s
-    joint_damping: float = 0.05  # Nm s/rad
-    twin_coupling: float = 20.0  # Nm/rad, spring between the two halves of an SR joint
-    coupling_every: int = 1  # steps between updates of the coupling targets
-    finger_mass_scale: float = 1.0  # x MODEL-FACTS masses of the finger links (fidelity study knob)
-    finger_inertia_floor: float = 0.0  # kg m^2, lower bound on finger link moments (study knob)
-    joint_armature: float = 1e-5  # kg m^2 per finger joint (the actuation's reflected inertia)
-    sr_joints: str = "single"  # "single" (19 joints) or "twin" (33), see SoftHand.sr_joints
-    hand_gravity: bool = False
-    friction: float = 1.0
-    restitution: float = 0.0
-    object_mass: float | None = None  # kg; None: the object's declared mass
-    speed_tol: float = 0.02  # m/s
-    speed_window: float = 0.1  # s over which the object's final speed is measured
-    min_hand_links: int = 2
-    in_hand_radius: float = 0.25  # m
-    penetration_tol: float = 0.001  # m
-    eject_displacement: float = 0.02  # m
-    net_force_steps: int = 10  # steps averaged for eq. 5 at the end
-
-    def __post_init__(self):
-        from pacman_lab.robots.softhand import SR_JOINTS
-
-        if self.sr_joints not in SR_JOINTS:
-            raise ValueError(f"PhysicsParams.sr_joints must be one of {SR_JOINTS}, got {self.sr_joints!r}")
-        if not self.speed_window >= 0:
-            raise ValueError(f"PhysicsParams.speed_window must be >= 0 s, got {self.speed_window}")
+    dt: float = param(1.0 / 250.0, lo=0.0, lo_open=True, unit="s",
+                      doc="PhysX step (12.5-14.6x real time, outcomes as at 1/1000 s: see above)")
+    solver_position_iterations: int = param(20, lo=1, doc="TGS position iterations per step")
+    solver_velocity_iterations: int = param(2, lo=0, doc="TGS velocity iterations per step")
+    contact_offset: float = param(0.002, lo=0.0, unit="m",
+                                  doc="contacts generated within this gap; small: few near-miss pairs")
+    phase1: float = param(_P["phase1_duration"].value, lo=0.0, lo_open=True, unit="s",
+                          doc="closing on the support (A.1 Sec. V: 3 s; free closure takes ~2 s)")
+    phase2: float = param(_P["phase2_duration"].value, lo=0.0, unit="s",
+                          doc="holding without the support (A.1 Sec. V: 2 s)")
+    eta_max: float = param(3.0, lo=0.0, lo_open=True, unit="Nm",
+                           doc="synergy torque held after the ramp: closes the free hand to its limits")
+    ramp: float = param(1.5, lo=0.0, unit="s", doc="linear torque ramp 0 -> eta_max (0: a step)")
+    joint_damping: float = param(0.05, lo=0.0, unit="Nm s/rad",
+                                 doc="joint friction as damping (d/E = 50 ms, well below the ramp)")
+    twin_coupling: float = param(20.0, lo=0.0, unit="Nm/rad",
+                                 doc="twin model: spring between the two halves of an SR joint (10x 2E)")
+    coupling_every: int = param(1, lo=1, unit="steps",
+                                doc="twin model: steps between coupling-target updates (2 flipped grasps)")
+    finger_mass_scale: float = param(1.0, lo=0.0, lo_open=True,
+                                     doc="x MODEL-FACTS masses of the finger links (fidelity study knob)")
+    finger_inertia_floor: float = param(0.0, lo=0.0, unit="kg m^2",
+                                        doc="lower bound on finger link moments (study knob; 0: none)")
+    joint_armature: float = param(1e-5, lo=0.0, unit="kg m^2",
+                                  doc="per finger joint: the actuation's reflected inertia (firm squeeze)")
+    sr_joints: str = param("single", choices=("single", "twin"),
+                           doc="soft-rolling joints: one revolute (19 joints) or the twin model (33)")
+    hand_gravity: bool = param(False, choices=(False, True),
+                               doc="gravity on the hand links (off: a robot carries the hand)")
+    friction: float = param(1.0, lo=0.0, doc="static = dynamic, hand and object (rubber pads on ceramic/steel)")
+    restitution: float = param(0.0, lo=0.0, hi=1.0, doc="hand and object: no bounce")
+    object_mass: float | None = param(None, lo=0.0, lo_open=True, none_ok=True, unit="kg",
+                                      doc="None: the object's declared mass")
+    speed_tol: float = param(0.02, lo=0.0, lo_open=True, unit="m/s",
+                             doc="stable below this final centre-of-mass speed (A.1 Sec. V's tolerance)")
+    speed_window: float = param(0.1, lo=0.0, unit="s",
+                                doc="final speed measured over this window (0: the solver's velocity)")
+    min_hand_links: int = param(2, lo=1, doc="hand links that must touch a held object")
+    in_hand_radius: float = param(0.25, lo=0.0, lo_open=True, unit="m",
+                                  doc="a held object's centre lies within this of the palm centre")
+    penetration_tol: float = param(0.001, lo=0.0, unit="m",
+                                   doc="deeper start overlap: interpenetrating, skipped (A.1 Sec. V)")
+    eject_displacement: float = param(0.02, lo=0.0, lo_open=True, unit="m",
+                                      doc="an untouched object moved more than this in phase 1: ejected")
+    net_force_steps: int = param(10, lo=1, unit="steps", doc="last steps averaged for eq. 5's net force")
 
     def eta(self, t: float) -> float:
         """Motor torque eta(t) in Nm (the one torque-time curve of every trial)."""
@@ -141,6 +153,7 @@ class PhysicsParams:
         return self.phase1 + self.phase2
 
     def to_dict(self) -> dict:
+        # plain asdict (not the report's sanitiser): trial keys hash this dict
         return asdict(self)
 
     @classmethod
