@@ -19,13 +19,13 @@ from __future__ import annotations
 
 import math
 import time
-import warnings
 from collections import Counter
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
+from pacman_lab.objects import load_object_quietly
 from pacman_lab.core.interface import ChapterParams, param
 from pacman_lab.core.runcache import cached_run
 from pacman_lab.core.seeds import DEFAULT_SEED
@@ -126,14 +126,6 @@ class Params(ChapterParams):
 
 
 # --------------------------------------------------------------------------- helpers
-def _load(name: str):
-    from pacman_lab.objects import StandInWarning, load_object
-
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", StandInWarning)  # flagged via obj.is_stand_in
-        return load_object(name)
-
-
 def to_grasp_frame(palm_link_pose: np.ndarray) -> np.ndarray:
     """A.1's trial takes the palm *contact* frame (``GRASP_FRAME_IN_PALM``); ours are palm-link poses."""
     from pacman_lab.robots.softhand import GRASP_FRAME_IN_PALM
@@ -206,7 +198,7 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> "Resu
     inputs, t0_inputs = [], []
     clouds: dict[str, np.ndarray] = {}
     for obj in params.objects:
-        ko = _load(obj)
+        ko = load_object_quietly(obj)
         pts, _ = sample_surface(ko.mesh, params.n_points, seed=int(make_rng(params.seed, "a2", obj).integers(2**31)))
         clouds[obj] = pts
         t0 = time.perf_counter()
@@ -273,7 +265,7 @@ def run(params: Params, out: Path | None = None, progress: bool = True) -> "Resu
     for obj in params.fig2_objects:
         pts = clouds.get(obj)
         if pts is None:
-            pts, _ = sample_surface(_load(obj).mesh, params.n_points, seed=0)
+            pts, _ = sample_surface(load_object_quietly(obj).mesh, params.n_points, seed=0)
         min_pts = max(4, int(round(params.min_points_fraction * len(pts))))
         fig2[obj] = {str(t): mvbb.decompose(pts, t, method=params.box_method, n_grid=params.n_grid,
                                             min_points=min_pts, criterion=params.split_criterion).to_dict()

@@ -125,10 +125,10 @@ def fig9_html(results, obj: str = "kettle") -> str | None:
     collision boxes in their final posture, object at its final pose)."""
     from pacman_lab.viz import StaticScene
 
-    from .chapter import _load
+    from pacman_lab.objects import load_object_quietly
 
     o = results.objects[obj]
-    ko = _load(obj)
+    ko = load_object_quietly(obj)
     sc = StaticScene()
     sc.add_trimesh("a_object/mesh", ko.mesh, color=(0.75, 0.72, 0.68), opacity=0.5)
     sel = o["order"][0] if o["order"] else None

@@ -12,6 +12,7 @@ from .catalog import (
     UnknownObjectError,
     known_names,
     load_object,
+    load_object_quietly,
     load_scan_file,
     procedural_object,
 )
@@ -20,7 +21,7 @@ from .decomposition import DEFAULT_PARAMS, CoacdParams, DecompositionCacheWarnin
 from .frames import BaseFrameWarning
 
 __all__ = [
-    "OBJECTS", "KitchenObject", "StandInWarning", "UnknownObjectError", "known_names", "load_object",
+    "OBJECTS", "KitchenObject", "StandInWarning", "UnknownObjectError", "known_names", "load_object", "load_object_quietly",
     "load_scan_file", "procedural_object", "MANIFEST", "ObjectDataError", "DEFAULT_PARAMS", "CoacdParams",
     "DecompositionCacheWarning", "BaseFrameWarning",
 ]

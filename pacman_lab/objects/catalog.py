@@ -52,7 +52,7 @@ from .procedural import BUILDERS
 __all__ = [
     "KitchenObject", "load_object", "load_scan_file", "known_names", "OBJECTS", "StandInWarning",
     "UnknownObjectError", "procedural_object", "BaseFrameWarning", "AREAL_DENSITY", "SIZE_RANGE",
-    "default_mass",
+    "default_mass", "load_object_quietly",
 ]
 
 #: kg per scanned m^2 for scans without a declared mass, by the material word in the database path
@@ -351,3 +351,11 @@ def load_object(name: str, source: str = "auto") -> KitchenObject:
     from dataclasses import replace
 
     return replace(obj, mesh=obj.mesh.copy())
+
+
+def load_object_quietly(name: str, source: str = "auto") -> KitchenObject:
+    """:func:`load_object` without the :class:`StandInWarning`, for callers that flag a stand-in
+    themselves (through ``obj.is_stand_in``) in every result that uses it."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", StandInWarning)
+        return load_object(name, source)
