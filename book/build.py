@@ -108,6 +108,7 @@ def assemble(src: Path, work: Path, mode: str) -> dict:
         shutil.rmtree(work)
     (work / "_static").mkdir(parents=True)
     shutil.copy(BOOK / "conf.py", work / "conf.py")
+    shutil.copy(BOOK / "campaigns.md", work / "campaigns.md")  # the one hand-written page besides index.md
     notebooks = sorted(src.glob("*.ipynb"))
     if not notebooks:
         raise SystemExit(f"book: no executed notebooks in {src}")

@@ -1,20 +1,23 @@
 """``pacman-lab``: list the chapters, run one, or reproduce them all.
 
     pacman-lab list
-    pacman-lab run CHAPTER [--mode fast|paper] [--out DIR]
-    pacman-lab reproduce [--mode fast|paper] [--out DIR] [--only NAME ...]
+    pacman-lab run CHAPTER [--mode fast|paper] [--out DIR] [--scheduler ADDRESS] [--workers N]
+    pacman-lab reproduce [--mode fast|paper] [--out DIR] [--only NAME ...] [--scheduler ADDRESS] [--workers N]
 
 Each run writes ``results.json``, ``figures/``, ``scenes/`` and ``report.md`` (the paper's
 numbers beside ours, with provenance) into ``DIR/<mode>/<chapter>`` (default ``results/``).
+``--scheduler ADDRESS`` (default ``$PACMAN_LAB_SCHEDULER``) runs the trials and parallel maps on
+that Dask cluster; ``--workers N`` sets the local process pool's size (see ``book/campaigns.md``).
 
 Exit codes: 0 done; 1 a chapter failed (its type and message are printed, the full traceback is
 in ``DIR/<mode>/<chapter>/error.log``); 2 bad command line (unknown chapter, results folder that
-cannot be used); 130 stopped with Ctrl-C (the trial caches keep every finished trial; the exact
-command to resume is printed).
+cannot be used, a Dask scheduler that cannot be reached); 130 stopped with Ctrl-C (the trial
+caches keep every finished trial; the exact command to resume is printed).
 """
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import shlex
 import sys
@@ -27,6 +30,7 @@ from .core import chapters as _chapters
 from .core import modes
 from .core.paths import REPO_ROOT
 from .core.report import write_report
+from .sim import batch
 
 ERROR_LOG = "error.log"
 
@@ -94,6 +98,10 @@ def _command(words: list[str], args) -> str:
         words += ["--out", str(args.out)]
     if args.quiet:
         words.append("--quiet")
+    if args.scheduler:
+        words += ["--scheduler", args.scheduler]
+    if args.workers is not None:
+        words += ["--workers", str(args.workers)]
     return shlex.join(words)
 
 
@@ -188,6 +196,16 @@ def _show_warning(message, category, filename, lineno, file=None, line=None) -> 
     print(f"pacman-lab: warning: {category.__name__}: {message}", file=file or sys.stderr, flush=True)
 
 
+def _workers(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"must be an integer >= 1 (1: in this process), got {text!r}")
+    return n
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="pacman-lab", description=__doc__.split("\n")[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -203,13 +221,22 @@ def main(argv: list[str] | None = None) -> int:
                        help=f"run mode (default: ${modes.ENV_VAR} or fast)")
         p.add_argument("--out", type=Path, default=None, help="results folder (default: results/)")
         p.add_argument("--quiet", action="store_true", help="no progress bars")
+        p.add_argument("--scheduler", metavar="ADDRESS", default=os.environ.get(batch.SCHEDULER_VAR) or None,
+                       help=f"Dask scheduler to run the trials on (default: ${batch.SCHEDULER_VAR}, else local processes)")
+        p.add_argument("--workers", metavar="N", type=_workers, default=None,
+                       help="local processes for the trials (default: each chapter's own, 2)")
     args = parser.parse_args(argv)
     if args.command == "list":
         return _list(args)
     if args.mode not in modes.MODES:
         parser.error(f"{modes.ENV_VAR}={args.mode!r} is not a run mode")
-    with warnings.catch_warnings():
+    with warnings.catch_warnings(), contextlib.ExitStack() as stack:
         warnings.showwarning = _show_warning
+        try:
+            stack.enter_context(batch.use_backend(args.scheduler, args.workers))
+        except batch.ClusterError as e:  # dask missing, scheduler unreachable: nothing has run yet
+            _err(str(e))
+            return 2
         return _run(args) if args.command == "run" else _reproduce(args)
 
 

@@ -10,6 +10,13 @@ re-run one at a time, and the one that kills a worker alone is recorded failed.
 Processes are started with the ``spawn`` method: SAPIEN/PhysX is not fork-safe. ``trial_fn`` must
 therefore be a picklable top-level function ``dict -> dict`` (scripts need a ``__main__`` guard).
 
+Backends. By default the trials run in a local pool of ``workers`` processes (``workers=1``: in this
+process). With a Dask scheduler (the ``scheduler`` argument, else :func:`use_backend`, which the CLI's
+``--scheduler`` sets, else ``$PACMAN_LAB_SCHEDULER``) they go to that cluster instead, with the same
+records and the same resume, failure and dead-worker semantics (``sim.cluster``); chapters call
+``run_batch``/``map_in_processes`` the same way for both. ``use_backend(workers=N)`` (the CLI's
+``--workers``) sets the local pool size of every call in place of the chapter's.
+
 Record layout (one line of ``cache_path``)::
 
     {"key": str, "inputs": dict, "outcome": any, "metrics": dict,
@@ -36,11 +43,22 @@ import traceback
 import warnings
 from collections import deque
 from collections.abc import Callable, Iterable
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
+from pacman_lab.core.report import to_jsonable
+
+from .cluster import ClusterError
+
 __all__ = ["run_batch", "default_key", "load_records", "check_finite", "map_in_processes", "TrialCacheWarning",
-           "RECORD_FIELDS"]
+           "RECORD_FIELDS", "use_backend", "scheduler_for", "SCHEDULER_VAR", "ClusterError"]
+
+#: Environment variable naming a Dask scheduler address: trials and maps go to that cluster.
+SCHEDULER_VAR = "PACMAN_LAB_SCHEDULER"
+
+# set by use_backend (the CLI); None: the chapter's workers, the environment's scheduler
+_BACKEND: dict[str, Any] = {"scheduler": None, "workers": None}
 
 #: Values beyond this magnitude mark a trial as unstable (PhysX blow-ups give ~1e8..1e30).
 DEFAULT_MAX_ABS = 1e6
@@ -53,31 +71,52 @@ class TrialCacheWarning(UserWarning):
     """A line of a trial cache was skipped (cut off, garbage or incomplete): its trial is rerun."""
 
 
-def _jsonable(x: Any) -> Any:
-    """Convert numpy scalars/arrays, tuples and paths into plain JSON types.
+@contextmanager
+def use_backend(scheduler: Any = None, workers: int | None = None):
+    """Within the block, parallel trials and maps go to the Dask ``scheduler`` (an address, a
+    cluster or a ``distributed.Client``; None: ``$PACMAN_LAB_SCHEDULER`` or the local pool) and
+    local pools have ``workers`` processes (None: what each call asks). Connects at entry (a
+    :class:`ClusterError` names an unreachable scheduler) and closes the client it opened at exit."""
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, numbers.Integral)
+                                or workers < 1):
+        raise ValueError(f"workers must be an integer >= 1 (1: in this process), got {workers!r}")
+    old = dict(_BACKEND)
+    owned = None
+    if scheduler is not None:
+        from . import cluster
 
-    Not ``core.report.to_jsonable``: that one turns NaN and inf into None, which would hide a
-    blown-up trial from :func:`check_finite` and change a trial's key; here they stay numbers."""
+        known = list(cluster._CLIENTS.values())
+        scheduler = cluster.connect(scheduler)
+        if scheduler is not old["scheduler"] and all(scheduler is not c for c in known):
+            owned = scheduler  # opened here: closed here; a client the caller holds stays open
+    _BACKEND.update(scheduler=scheduler, workers=workers)
     try:
-        import numpy as np
-    except ImportError:  # pragma: no cover - numpy is a dependency
-        np = None
-    if isinstance(x, dict):
-        return {str(k): _jsonable(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_jsonable(v) for v in x]
-    if np is not None:
-        if isinstance(x, np.ndarray):
-            return _jsonable(x.tolist())
-        if isinstance(x, np.bool_):
-            return bool(x)
-        if isinstance(x, np.integer):
-            return int(x)
-        if isinstance(x, np.floating):
-            return float(x)
-    if isinstance(x, Path):
-        return str(x)
-    return x
+        yield
+    finally:
+        _BACKEND.update(old)
+        if owned is not None:
+            from . import cluster
+
+            cluster.close_clients(owned)
+
+
+def scheduler_for(scheduler: Any = None) -> Any:
+    """The Dask scheduler a parallel call uses: ``scheduler`` if given (False: none, the local
+    pool), else :func:`use_backend`'s, else ``$PACMAN_LAB_SCHEDULER``, else None (local pool)."""
+    if scheduler is False:
+        return None
+    if scheduler is not None:
+        return scheduler
+    if _BACKEND["scheduler"] is not None:
+        return _BACKEND["scheduler"]
+    return os.environ.get(SCHEDULER_VAR) or None
+
+
+def _jsonable(x: Any) -> Any:
+    """Trial inputs and records as JSON values: the package's one sanitiser, with NaN and inf kept
+    as numbers so that a blown-up trial still meets :func:`check_finite` and a key hashes its
+    inputs unchanged."""
+    return to_jsonable(x, nonfinite="keep")
 
 
 def default_key(inputs: dict) -> str:
@@ -259,6 +298,7 @@ def run_batch(
     *,
     max_abs: float = DEFAULT_MAX_ABS,
     retry_failed: bool = False,
+    scheduler: Any = None,
 ) -> list[dict]:
     """Run ``trial_fn`` on every input not yet in ``cache_path``; return all records in input order.
 
@@ -268,12 +308,16 @@ def run_batch(
     inputs : one dict per trial (JSON-serialisable).
     cache_path : JSON-lines cache; created if missing, appended to, never rewritten except to move
         bad lines (a truncated last line of a killed run, garbage) out, see :func:`load_records`.
-    workers : processes in a spawn-context pool; ``1`` runs in this process (tests, debugging).
+    workers : processes in a spawn-context pool; ``1`` runs in this process (tests, debugging),
+        with or without a scheduler; :func:`use_backend` may set another pool size.
     desc : tqdm label.
     key_fn : ``inputs -> str`` identifying a trial (default :func:`default_key`); keys must be unique.
     progress : show a tqdm bar.
     max_abs : magnitude beyond which a returned number marks the trial unstable (failed).
     retry_failed : re-run trials recorded ``failed`` (their new record supersedes the old one).
+    scheduler : a Dask scheduler address, cluster or ``distributed.Client`` to run the trials on
+        (``workers`` > 1); default :func:`scheduler_for` (``use_backend``, ``$PACMAN_LAB_SCHEDULER``);
+        ``False``: the local pool whatever the environment.
     """
     from tqdm.auto import tqdm
 
@@ -283,6 +327,9 @@ def run_batch(
         raise ValueError(f"run_batch: workers must be an integer >= 1 (1: in this process), got {workers!r}")
     if not (isinstance(max_abs, (int, float)) and max_abs > 0):
         raise ValueError(f"run_batch: max_abs must be a positive number, got {max_abs!r}")
+    scheduler = scheduler_for(scheduler)
+    if scheduler is None and _BACKEND["workers"] is not None:
+        workers = _BACKEND["workers"]
     inputs = list(inputs)
     for n, i in enumerate(inputs):
         if not isinstance(i, dict):
@@ -315,6 +362,10 @@ def run_batch(
         if workers <= 1:
             for k, i in todo:
                 finish(_execute(trial_fn, k, i, max_abs))
+        elif todo and scheduler is not None:
+            from . import cluster
+
+            cluster.run_trials(cluster.connect(scheduler), _execute, trial_fn, todo, max_abs, finish)
         elif todo:
             _run_pool(trial_fn, todo, workers, max_abs, finish)
     finally:
@@ -389,17 +440,26 @@ def _run_pool(trial_fn, todo, workers, max_abs, finish) -> None:
             pool.shutdown(wait=not broken, cancel_futures=True)
 
 
-def map_in_processes(fn: Callable, items: Iterable, workers: int):
+def map_in_processes(fn: Callable, items: Iterable, workers: int, scheduler: Any = None):
     """``fn(item)`` for every item, in order, in up to ``workers`` spawned processes (one
-    process: in this one). A generator: results come as soon as they are next in order.
+    process: in this one), or on the Dask cluster of :func:`scheduler_for` (``scheduler``, as for
+    ``run_batch``) when ``workers`` > 1. A generator: results come as soon as they are next in order.
 
     For independent jobs whose results are objects rather than trial records, with no cache
     (``run_batch`` is the resumable, fault-isolating runner for trials); ``fn`` must be a
     picklable top-level function, as for ``run_batch``."""
     items = list(items)
+    scheduler = scheduler_for(scheduler)
+    if scheduler is None and _BACKEND["workers"] is not None:
+        workers = _BACKEND["workers"]
     workers = min(max(1, int(workers)), len(items)) if items else 1
     if workers == 1:
         yield from map(fn, items)
+        return
+    if scheduler is not None:
+        from . import cluster
+
+        yield from cluster.map_on_cluster(cluster.connect(scheduler), fn, items)
         return
     with cf.ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn")) as pool:
         try:
