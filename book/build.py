@@ -28,20 +28,22 @@ _SRCDOC = re.compile(r'srcdoc="([^"]*)"')
 
 
 def execute_notebooks(mode: str, dest: Path, timeout: int = 3600) -> None:
-    """Execute every notebook of ``notebooks/`` into ``dest`` (copies), in ``mode``."""
+    """Execute every notebook of ``notebooks/`` (MyST Markdown sources) into ``dest`` as executed
+    ``.ipynb`` copies, in ``mode``."""
+    import jupytext
     import nbformat
     from nbclient import NotebookClient
 
     dest.mkdir(parents=True, exist_ok=True)
     os.environ["PACMAN_LAB_MODE"] = mode
-    for src in sorted((REPO / "notebooks").glob("*.ipynb")):
-        nb = nbformat.read(src, as_version=4)
+    for src in sorted((REPO / "notebooks").glob("*.md")):
+        nb = jupytext.read(src, fmt="md:myst")
         t0 = time.perf_counter()
         print(f"executing {src.name} ({mode}) ...", flush=True)
         NotebookClient(nb, timeout=timeout, kernel_name="python3", record_timing=True,
                        resources={"metadata": {"path": str(dest)}}).execute()
         print(f"  {time.perf_counter() - t0:.0f} s", flush=True)
-        nbformat.write(nb, dest / src.name)
+        nbformat.write(nb, dest / (src.stem + ".ipynb"))
 
 
 def execution_seconds(nb: dict) -> float | None:
@@ -108,7 +110,8 @@ def assemble(src: Path, work: Path, mode: str) -> dict:
         shutil.rmtree(work)
     (work / "_static").mkdir(parents=True)
     shutil.copy(BOOK / "conf.py", work / "conf.py")
-    shutil.copy(BOOK / "campaigns.md", work / "campaigns.md")  # the one hand-written page besides index.md
+    shutil.copy(BOOK / "campaigns.md", work / "campaigns.md")  # hand-written pages besides index.md
+    shutil.copytree(BOOK / "decisions", work / "decisions")  # each chapter's record of what was measured
     notebooks = sorted(src.glob("*.ipynb"))
     if not notebooks:
         raise SystemExit(f"book: no executed notebooks in {src}")
