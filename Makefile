@@ -24,12 +24,13 @@ $(STAMP): pyproject.toml
 
 install: $(STAMP)
 
-# Notebooks are executed once, as copies (the committed ones stay output-free): nbmake runs
-# each as a test and keeps its outputs, and the last test builds the book from those copies.
+# The notebooks are MyST Markdown sources (jupytext). make test converts each into an .ipynb copy
+# under build/, nbmake runs each copy as a test and keeps its outputs, and the last test builds
+# the book from those copies.
 # Tests write into a fresh results folder, so no earlier run's caches stand in for the code.
 test: $(STAMP)
 	rm -rf $(BUILD)/executed/fast $(BUILD)/test-results && mkdir -p $(BUILD)/executed/fast
-	cp notebooks/*.ipynb $(BUILD)/executed/fast/
+	for f in notebooks/*.md; do $(VENV)/bin/jupytext --quiet --to ipynb --output $(BUILD)/executed/fast/$$(basename $$f .md).ipynb $$f || exit 1; done
 	PACMAN_LAB_MODE=fast PACMAN_LAB_OUT=$(CURDIR)/$(BUILD)/test-results PACMAN_LAB_BOOK_SRC=$(BUILD)/executed/fast PACMAN_LAB_BOOK_OUT=$(BUILD)/book-fast \
 	  $(PY) -m pytest tests $(BUILD)/executed/fast book/tests --nbmake --nbmake-timeout=900 --overwrite
 
@@ -43,6 +44,7 @@ book: $(STAMP)
 book-fast: $(STAMP)
 	PACMAN_LAB_MODE=fast $(PY) book/build.py --mode fast --execute --out $(BUILD)/book-fast
 
+# JupyterLab opens the .md sources as notebooks (jupytext), so edits are saved to the sources.
 lab: $(STAMP)
 	$(VENV)/bin/jupyter lab notebooks
 

@@ -1,7 +1,7 @@
 """Notebook 00, the models: the kitchenware, the SoftHand and its synergy, the arms, Vito and
 the DLR-HIT-II-like hand, each checked and drawn.
 
-Backs ``notebooks/00_models.ipynb`` with the chapter interface (``Params``, ``run``,
+Backs ``notebooks/00_models.md`` with the chapter interface (``Params``, ``run``,
 ``Results``) so the notebook stays thin. Nothing here is new physics: it calls the models of
 ``pacman_lab.objects`` and ``pacman_lab.robots`` and checks the two invariants every chapter
 relies on: SAPIEN and Pinocchio agree on every link, and the free closure of

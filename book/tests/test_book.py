@@ -46,7 +46,8 @@ def test_chapter_page_has_figures(built, chapter):
 
 
 #: chapters whose runs export meshcat scenes (A.7's planar motions are matplotlib animations)
-MESHCAT_CHAPTERS = ("softhand_grasping", "box_grasping", "soft_rrt", "handoff_planning")
+MESHCAT_CHAPTERS = ("softhand_grasping", "box_grasping", "oneshot_grasping", "infogain_replanning", "soft_rrt",
+                    "handoff_planning")
 
 
 @pytest.mark.parametrize("chapter", [c for c in CHAPTERS if c.name in MESHCAT_CHAPTERS], ids=lambda c: c.name)

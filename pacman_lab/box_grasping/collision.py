@@ -25,6 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from pacman_lab.geometry.poses import rpy_matrix
+
 from .mvbb import OrientedBox
 
 # Abduction joint origins and rpy in the palm frame (CentroEPiaggio/pisa-iit-soft-hand, soft_hand_description/model, right hand).
@@ -47,14 +49,6 @@ THUMB_LENGTH = 0.0225 + (0.013 + 0.009) + 0.013 + 0.032 + 0.007  # 0.0965 m
 # (2, 6.95, 90.5) mm in it (right hand): one box around all three, in the palm frame.
 MOUNT_BOX_EXTENTS = (0.066, 0.0725, 0.099)  # m
 MOUNT_BOX_CENTRE = (-0.002, -0.00695, 0.0495 - 0.0905)  # m
-
-
-def rpy_matrix(r: float, p: float, y: float) -> np.ndarray:
-    """URDF convention R = Rz(y) Ry(p) Rx(r)."""
-    cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
-    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-                     [-sp, cp * sr, cp * cr]])
 
 
 @dataclass(frozen=True)

@@ -31,24 +31,27 @@ class Chapter:
 CHAPTERS: tuple[Chapter, ...] = (
     Chapter("softhand_grasping", "1.2.1", "A.1", "Grasping with soft hands",
             "batch SoftHand grasp simulation on kitchenware: Tables I-II, Figs 7, 9",
-            "01_softhand_grasping.ipynb"),
+            "01_softhand_grasping.md"),
     Chapter("box_grasping", "1.2.2", "A.2", "Grasp planning via bounding-box decomposition",
-            "MVBB grasp poses, old vs new method: Table I, Figs 2, 8, 9", "02_box_grasping.ipynb"),
+            "MVBB grasp poses, old vs new method: Table I, Figs 2, 8, 9", "02_box_grasping.md"),
+    Chapter("oneshot_grasping", "1.2.3", "A.3", "One-shot learning and generation of dexterous grasps",
+            "five authored grasps transferred to 40 unseen scans, 1 vs 7 views, in SAPIEN: Tables 2-3, Figs 6-7",
+            "03_oneshot_grasping.md"),
+    Chapter("infogain_replanning", "1.2.4", "A.4", "Tactile information-gain re-planning under object-pose uncertainty",
+            "ELEMENTARY, MYCROFT and IR3NE on the jug, 45 trials in SAPIEN: Figs 4-5",
+            "04_infogain_replanning.md"),
     Chapter("soft_rrt", "1.2.5", "A.5", "Sample-based planning for soft manipulators under task constraints",
-            "soft-RRT* under relaxed contact-force constraints: Figs 8-9", "05_soft_rrt.ipynb"),
+            "soft-RRT* under relaxed contact-force constraints: Figs 8-9", "05_soft_rrt.md"),
     Chapter("handoff_planning", "1.2.6", "A.6", "High-level planning for dual-arm goal-oriented tasks",
             "semantic-graph Dijkstra handoff plans on Vito: Figs 4-8, Experiments 1-2",
-            "06_handoff_planning.ipynb"),
+            "06_handoff_planning.md"),
     Chapter("contact_optimisation", "1.2.7", "A.7", "Environment-aware manipulation planning",
             "contact-implicit trajectory optimisation, three planar tasks: Figs 3-8",
-            "07_contact_optimisation.ipynb"),
+            "07_contact_optimisation.md"),
 )
 
 #: Annexes of the deliverable not yet rebuilt (wave 2): listed so nobody thinks them forgotten.
-PLANNED: tuple[tuple[str, str, str], ...] = (
-    ("1.2.3", "A.3", "one-shot learning of dexterous grasps (Tables 2-3, Figs 6-7)"),
-    ("1.2.4", "A.4", "tactile information-gain re-planning (Figs 4-5)"),
-)
+PLANNED: tuple[tuple[str, str, str], ...] = ()
 
 
 def by_name(name: str) -> Chapter:

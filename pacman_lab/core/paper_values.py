@@ -173,18 +173,53 @@ A3: dict[str, Any] = {
         "query_density_1_view": _pv(0.7, "A.3 Sec. 5.2", "s"),
         "query_density_7_views": _pv(0.23, "A.3 Sec. 5.2", "s"),
     },
+    "protocol": {
+        "grasp_types": _pv(("pinch_with_support", "power_box", "handle", "pinch", "power_tube"), "A.3 Fig. 8"),
+        "training_objects": _pv(4, "A.3 Fig. 1", "objects", "five grasps on four objects: one carries two"),
+        "training_views": _pv(7, "A.3 Sec. 5.1", "views"),
+        "approach_poses": _pv(5, "A.3 Sec. 5.1", "poses", "hand recorded at five points of the final approach"),
+        "test_objects": _pv(43, "A.3 Sec. 5", "objects", "45 object-poses: two objects in two poses"),
+        "view_span": _pv(200, "A.3 Sec. 2", "deg", "views spanning up to about 200 degrees"),
+        "hold_time": _pv(10, "A.3 Sec. 5.2", "s", "raise the object and hold it for 10 seconds"),
+        "grasps_executed": _pv(98, "A.3 Sec. 5.2", "grasps", "90 of them first choices"),
+        "all_grasps_7_views": _pv((46, 53), "A.3 Sec. 5.3", note="46 of 53 executed grasps held (86.7 %)"),
+    },
+    "claims": {
+        "more_views_better": _pv("84.4 % first-choice success with 7 views, 77.8 % with 1", "A.3 Table 2, Sec. 7"),
+        "simple_grasps_preferred": _pv("first choices mostly pinch and pinch with support (40 of 45)",
+                                       "A.3 Table 3, Sec. 6"),
+        "variety": _pv("several different grasp types generated for one object", "A.3 Sec. 6, Fig. 11"),
+        "robust_to_pose": _pv("the same base grasp adapts to a re-oriented object (the funnel)", "A.3 Sec. 6"),
+        "second_choice_rescues": _pv("in the 7-view condition the second-choice type always succeeded when tried",
+                                     "A.3 Sec. 6, Table 2"),
+        "one_view_slower": _pv("generation took 23 s with 1 view and 12 s with 7 views", "A.3 Sec. 5.2"),
+    },
 }
 
 # --------------------------------------------------------------------------------------------
 # A.4 Information-gain re-planning (Fig. 5: curves only, 45 trials, three strategies)
 # --------------------------------------------------------------------------------------------
 A4: dict[str, Any] = {
-    "trials": _pv(45, "A.4 Fig. 5"),
+    "trials": _pv(45, "A.4 Sec. 5, Fig. 5", "trials", "each with a different initial pose density"),
+    "views_per_condition": _pv((1, 3, 7), "A.4 Sec. 5", "views", "randomly selected from the 7 model views"),
+    "model_views": _pv(7, "A.4 Sec. 5", "views", "the jug's model cloud"),
     "strategies": _pv(("ELEMENTARY", "MYCROFT", "IR3NE"), "A.4 Sec. 5"),
+    "planner_samples": _pv(1000, "A.4 Sec. 4.4", "configurations", "dexterous trajectories up to 21 DoF"),
+    "dof": _pv((20, 21), "A.4 Sec. 1/6 (20), Sec. 4/4.4 (21)", "DoF"),
     "claims": {
-        "replanning_always_grasps": _pv("sequential re-planning always led to a grasp", "A.4 Sec. 5"),
-        "ir3ne_fewer_iterations": _pv("IR3NE needs fewer re-planning iterations", "A.4 Fig. 5"),
-        "ir3ne_better_localisation": _pv("IR3NE reduces the linear error more", "A.4 Fig. 5"),
+        "replanning_always_grasps": _pv("the sequential re-planning approaches always led to a grasp",
+                                        "A.4 Sec. 5, Fig. 5 (top right per the caption)"),
+        "elementary_often_fails": _pv("a single grasp attempt often fails in the presence of uncertainty",
+                                      "A.4 Sec. 5"),
+        "ir3ne_fewer_iterations": _pv("IR3NE requires fewer re-planning iterations to achieve a grasp",
+                                      "A.4 Abstract, Sec. 5, Fig. 5 (top left per the caption)"),
+        "ir3ne_better_localisation": _pv("IR3NE localises the object with a better (linear) accuracy",
+                                         "A.4 Fig. 5 caption (bottom left)"),
+        "rotational_error_may_grow": _pv("the rotational error seems to increase during the trials",
+                                         "A.4 Sec. 5", note="low initial rotational uncertainty; first contact "
+                                         "usually on one finger"),
+        "mycroft_better_rotation": _pv("simple re-planning (MYCROFT) shows better performance on rotation",
+                                       "A.4 Fig. 5 caption (bottom right)"),
     },
 }
 

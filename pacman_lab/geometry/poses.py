@@ -11,7 +11,7 @@ import numpy as np
 __all__ = [
     "quat_to_matrix", "matrix_to_quat", "quat_multiply", "quat_conjugate", "make_pose", "compose",
     "invert", "transform_points", "look_at", "random_rotation", "random_quaternion", "rotation_angle",
-    "axis_angle_to_matrix", "pose_to_sapien", "sapien_to_matrix",
+    "axis_angle_to_matrix", "pose_to_sapien", "sapien_to_matrix", "rpy_matrix",
 ]
 
 
@@ -168,3 +168,11 @@ def pose_to_sapien(T):
 def sapien_to_matrix(pose) -> np.ndarray:
     """4x4 matrix of a ``sapien.Pose``."""
     return make_pose(quat_to_matrix(np.asarray(pose.q, dtype=float)), np.asarray(pose.p, dtype=float))
+
+
+def rpy_matrix(r: float, p: float, y: float) -> np.ndarray:
+    """Rotation of URDF roll-pitch-yaw angles (rad): R = Rz(y) Ry(p) Rx(r)."""
+    cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
+    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+                     [-sp, cp * sr, cp * cr]])

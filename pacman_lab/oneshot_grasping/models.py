@@ -25,6 +25,8 @@ from dataclasses import dataclass, field, fields
 
 import numpy as np
 
+from pacman_lab.geometry.poses import rpy_matrix
+
 from .features import SurfaceFeatures
 from .kernels import LOG_2PI, ProductKDE, matrix_to_quat, qmul, qrot
 
@@ -41,14 +43,6 @@ def rigid_inverse(T) -> np.ndarray:
     out[..., :3, 3] = -np.einsum("...ij,...j->...i", Rt, T[..., :3, 3])
     out[..., 3, 3] = 1.0
     return out
-
-
-def _rpy_matrix(rpy) -> np.ndarray:
-    r, p, y = rpy
-    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
-    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-                     [-sp, cp * sr, cp * cr]])
 
 
 # ----------------------------------------------------------------------------- link surfaces
@@ -154,7 +148,7 @@ def _link_shapes(urdf: str) -> dict[str, list[LinkShape]]:
             o = col.find("origin")
             xyz = np.array([float(v) for v in (o.get("xyz", "0 0 0").split() if o is not None else "0 0 0".split())])
             rpy = [float(v) for v in (o.get("rpy", "0 0 0").split() if o is not None else "0 0 0".split())]
-            R = _rpy_matrix(rpy)
+            R = rpy_matrix(*rpy)
             g = col.find("geometry")[0]
             if g.tag == "capsule":
                 L, r = float(g.get("length")), float(g.get("radius"))
