@@ -12,7 +12,6 @@ import os
 import signal
 import subprocess
 import sys
-import textwrap
 import threading
 import time
 import types
@@ -198,24 +197,8 @@ def test_trial_that_kills_its_worker_is_recorded_failed(dask_cluster, tmp_path):
     assert sorted(r["inputs"]["x"] for r in _lines(cache)) == list(range(5))
 
 
-CLIENT = textwrap.dedent(
-    """
-    import sys, time
-    from pathlib import Path
-    from pacman_lab.sim.batch import run_batch
-
-    def trial(inp):
-        time.sleep(0.15)
-        with open(inp["log"], "a") as f:
-            f.write(inp["key"] + "\\n")
-        return {"metrics": {"y": inp["x"] ** 2}}
-
-    if __name__ == "__main__":
-        cache, log = Path(sys.argv[1]), sys.argv[2]
-        inputs = [{"key": f"t{i:02d}", "x": i, "log": log} for i in range(16)]
-        run_batch(trial, inputs, cache, workers=2, progress=False)  # the cluster of $PACMAN_LAB_SCHEDULER
-    """
-)
+# the client script of the local runner's kill test: with $PACMAN_LAB_SCHEDULER set it runs on the cluster
+from test_batch import SCRIPT as CLIENT  # noqa: E402
 
 
 def test_killed_client_resumes_every_key_exactly_once(dask_cluster, tmp_path):

@@ -614,7 +614,7 @@ class Results:
             c[f"{t.task}: complementarity min(a,b) < 0.05 (scaled, penalised 9a-c)"] = (
                 t.residuals["complementarity_natural_max"] < 0.05)
         if t.resim:
-            # Re-simulation is run and its drift reported (issue 6); agreement is measured, not assumed.
+            # Re-simulation is run and its drift reported; agreement is measured, not assumed.
             c[f"measured: {t.task}: forward re-simulation steps solved (residual < 1e-3)"] = t.resim["step_residual"] < 1e-3
             # penalty: Newton started off the optimised branch (extrapolation) -- the implicit step's
             # roots are not unique at large h; time stepping: the step's NCP re-solved from the optimum

@@ -45,7 +45,7 @@ EXPERIMENTS = {
 }
 
 
-TOL_POSITION = 0.02  # m, issue 5's success tolerance on the final object position (the paper: videos only)
+TOL_POSITION = 0.02  # m, our success tolerance on the final object position (the paper shows videos only)
 TOL_ANGLE_DEG = 10.0  # deg, the same for the axis direction
 
 
@@ -356,7 +356,7 @@ class Results:
                                    for n, sm in rb.items())
                 + "; the robustness table lists each run.")
         lines.append(
-            "**Differences.** Our table is centred in front of the robot (the MODEL-FACTS table centre leaves the "
+            "**Differences.** Our table is centred in front of the robot (the table centre of the original database, CentroEPiaggio/grasp_db, leaves the "
             "original Left workspace off the table); the workspaces are narrowed to where both arms are dexterous. "
             "Object size and mass are ours (the paper gives none). Physical carrying depends on the SoftHand "
             "grasps holding the cylinder; where they do not, the execution fails and this is reported, not hidden. "
