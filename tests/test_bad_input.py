@@ -623,3 +623,19 @@ def test_cli_shows_which_cache_line_was_skipped(fake_chapter, tmp_path, capsys):
         f"pacman-lab: warning: TrialCacheWarning: trial cache {cache}: line 1 skipped (record lacks outcome, "
         f"metrics, status, reason, duration); moved to {cache}.rejected; its trial will be rerun\n")
     assert log.read_text().split() == ["k0"]
+
+
+# ----------------------------------------------------------------------------- A.6 experiment database
+@pytest.mark.parametrize("field, value, message", [
+    ("kinds", ("x",), "ExperimentDBParams.kinds = ('x',): must be a non-empty sequence, each one of 'top', 'side', 'bottom'"),
+    ("azimuths", (), "ExperimentDBParams.azimuths = (): must be a non-empty sequence, each a number in "
+                     "[-6.283185307179586, 6.283185307179586]"),
+    ("sr_joints", "y", "ExperimentDBParams.sr_joints = 'y': must be one of 'twin', 'single'"),
+    ("require_stable", "yes", "ExperimentDBParams.require_stable = 'yes': must be one of False, True"),
+])
+def test_experiment_db_params_out_of_range(field, value, message):
+    from pacman_lab.handoff_planning.experiment_db import ExperimentDBParams
+
+    with pytest.raises(ValueError) as e:
+        ExperimentDBParams(**{field: value})
+    assert str(e.value) == message

@@ -28,6 +28,8 @@ from pathlib import Path
 
 import numpy as np
 
+from pacman_lab.core.interface import ParamGroup, param
+
 from . import builders
 from .builders import CYLINDER_HEIGHT, CYLINDER_RADIUS, LEFT, RIGHT, TABLE, make_grasp
 from .database import Database, EndEffector, ObjectRecord, Snapshot, Transition, Workspace, fill
@@ -213,15 +215,20 @@ def table_penetration(A, T_table: np.ndarray) -> float:
 
 
 @dataclass(frozen=True)
-class ExperimentDBParams:
-    # rad, per hand grasp kind; pi/2 puts a side grasp opposite the table when the cylinder lies down
-    azimuths: tuple[float, ...] = (np.pi / 2, 3 * np.pi / 2, 0.0, np.pi)
-    kinds: tuple[str, ...] = KINDS
-    # keep only grasps the simulated trial found stable (the paper's synthesis). False keeps
-    # every geometric candidate with the trial's verdict in its quality (with GRASP_DEPTH the
-    # A.1 harness holds every side and top candidate; at PALM_DEPTH it held none).
-    require_stable: bool = False
-    sr_joints: str = "twin"  # the SoftHand model the grasps are synthesised and checked with
+class ExperimentDBParams(ParamGroup):
+    """The experiment database's grasp synthesis (Sec. VI-B)."""
+
+    # pi/2 puts a side grasp opposite the table when the cylinder lies down
+    azimuths: tuple[float, ...] = param((np.pi / 2, 3 * np.pi / 2, 0.0, np.pi), lo=-2 * np.pi, hi=2 * np.pi,
+                                        each=True, nonempty=True, integer=False, unit="rad",
+                                        doc="hand azimuths about the object axis, per grasp kind")
+    kinds: tuple[str, ...] = param(KINDS, choices=KINDS, each=True, nonempty=True, doc="grasp kinds synthesised")
+    # False keeps every geometric candidate with the trial's verdict in its quality (with
+    # GRASP_DEPTH the A.1 harness holds every side and top candidate; at PALM_DEPTH none)
+    require_stable: bool = param(False, choices=(False, True),
+                                 doc="keep only grasps the simulated trial found stable (the paper's synthesis)")
+    sr_joints: str = param("twin", choices=("twin", "single"),
+                           doc="the SoftHand model the grasps are synthesised and checked with")
 
 
 def experiment_snapshot(params: ExperimentDBParams = ExperimentDBParams(), synth: list[SynthesisResult] | None = None,

@@ -21,6 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
+from pacman_lab.core.interface import ParamGroup, param
+
 from .system import HandProblem
 
 HAND_URDF = "planar_two_finger.urdf"
@@ -112,18 +114,18 @@ def write_urdfs(P: HandProblem, directory: Path | None = None) -> tuple[Path, Pa
 
 
 @dataclass(frozen=True)
-class ExecConfig:
+class ExecConfig(ParamGroup):
     """Simulation and controller settings of Sec. V (SI units)."""
-    dt: float = 1.0 / 500.0          # s, PhysX step
-    joint_speed: float = 1.0         # rad/s, speed along the reference path (arc length in q_r)
-    hold: float = 0.4                # s, settling before and after the motion
-    drive_damping: float = 0.02      # N m s/rad, PD damping of the compliant joint drives
-    f_set: float = 0.8               # N, internal force set level of the controller (within epsilon)
-    k_p: float = 0.004               # m/N, proportional gain on the internal force error
-    k_i: float = 0.15                # m/(N s), integral gain
-    s_max: float = 0.03              # m, bound of the squeeze offset (anti-windup)
-    friction: float = 2.0            # fingertip-disk friction (rubber tips; 1.0 lets the disk slip out)
-    disk_damping: float = 0.002      # N s/m, viscous damping of the disk joints (air, table)
+    dt: float = param(1.0 / 500.0, lo=0.0, lo_open=True, doc='s, PhysX step')
+    joint_speed: float = param(1.0, lo=0.0, lo_open=True, doc='rad/s, speed along the reference path (arc length in q_r)')
+    hold: float = param(0.4, lo=0.0, doc='s, settling before and after the motion')
+    drive_damping: float = param(0.02, lo=0.0, doc='N m s/rad, PD damping of the compliant joint drives')
+    f_set: float = param(0.8, lo=0.0, doc='N, internal force set level of the controller (within epsilon)')
+    k_p: float = param(0.004, lo=0.0, doc='m/N, proportional gain on the internal force error')
+    k_i: float = param(0.15, lo=0.0, doc='m/(N s), integral gain')
+    s_max: float = param(0.03, lo=0.0, lo_open=True, doc='m, bound of the squeeze offset (anti-windup)')
+    friction: float = param(2.0, lo=0.0, doc='fingertip-disk friction (rubber tips; 1.0 lets the disk slip out)')
+    disk_damping: float = param(0.002, lo=0.0, doc='N s/m, viscous damping of the disk joints (air, table)')
 
 
 def _tip_jacobian(P: HandProblem, q, i):

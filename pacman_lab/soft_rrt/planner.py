@@ -25,6 +25,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from pacman_lab.core.interface import ParamGroup, param
+
 from .equilibrium import EquilibriumSolver, Equilibria
 from .system import HandProblem
 
@@ -36,20 +38,20 @@ GOAL_ERROR = ("goal configuration violates the relaxed constraint: "
 
 
 @dataclass(frozen=True)
-class PlannerConfig:
+class PlannerConfig(ParamGroup):
     """RRT* knobs (the paper gives none; same values for every planner compared)."""
-    n_iter: int = 1500               # iterations N of Algorithm 1 (upper bound)
-    time_budget: float = 30.0        # s of process CPU time (the budget that stops a run)
-    step: float = 0.25               # rad, Steer's maximum step eta
-    resolution: float = 0.05         # rad, edge checking resolution of Constraints
-    gamma: float = 2.0               # rad, RRT* ball radius gamma (log n / n)^(1/d)
-    max_near: int = 25               # cap on |X_near| (cost bound per iteration)
-    goal_bias: float = 0.05          # probability of Sample returning q_goal
-    goal_radius: float = 0.25        # rad, connect to the goal from nodes this close
-    sampler: str = "biased"          # "biased" (Bialkowski et al. [22]) or "uniform"
-    proj_tol: float = 1e-4           # N, |c(q_r)| accepted as "on C = 0" (projection mode)
-    proj_iter: int = 12              # Newton iterations per projection
-    stop_at_first: bool = False      # stop when the first solution is found
+    n_iter: int = param(1500, lo=1, doc='iterations N of Algorithm 1 (upper bound)')
+    time_budget: float = param(30.0, lo=0.0, lo_open=True, doc='s of process CPU time (the budget that stops a run)')
+    step: float = param(0.25, lo=0.0, lo_open=True, doc="rad, Steer's maximum step eta")
+    resolution: float = param(0.05, lo=0.0, lo_open=True, doc='rad, edge checking resolution of Constraints')
+    gamma: float = param(2.0, lo=0.0, lo_open=True, doc='rad, RRT* ball radius gamma (log n / n)^(1/d)')
+    max_near: int = param(25, lo=1, doc='cap on |X_near| (cost bound per iteration)')
+    goal_bias: float = param(0.05, lo=0.0, hi=1.0, doc='probability of Sample returning q_goal')
+    goal_radius: float = param(0.25, lo=0.0, lo_open=True, doc='rad, connect to the goal from nodes this close')
+    sampler: str = param("biased", choices=('biased', 'uniform'), doc='"biased" (Bialkowski et al. [22]) or "uniform"')
+    proj_tol: float = param(1e-4, lo=0.0, lo_open=True, doc='N, |c(q_r)| accepted as "on C = 0" (projection mode)')
+    proj_iter: int = param(12, lo=1, doc='Newton iterations per projection')
+    stop_at_first: bool = param(False, choices=(False, True), doc='stop when the first solution is found')
 
 
 class BiasedSampler:

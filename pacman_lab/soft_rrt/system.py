@@ -17,11 +17,19 @@ from dataclasses import dataclass, field, asdict
 
 import numpy as np
 
+from pacman_lab.core.interface import ParamGroup, param
+
 from ._cbuild import compile_c
 
 
+def _finite(n: int):
+    """A check for a tuple field: ``n`` finite numbers."""
+    return lambda v: (isinstance(v, (tuple, list)) and len(v) == n
+                      and all(isinstance(x, (int, float)) and not isinstance(x, bool) and np.isfinite(x) for x in v))
+
+
 @dataclass(frozen=True)
-class HandProblem:
+class HandProblem(ParamGroup):
     """Geometry, stiffnesses, epsilon, obstacle, start and goal of the Sec. VI example (SI units).
 
     The hand lies in the horizontal plane (gravity normal to it), so the external wrench w of
@@ -29,24 +37,32 @@ class HandProblem:
     link angles are absolute: phi_1 = pi/2 + q_i1, phi_2 = phi_1 + q_i2.
     """
 
-    base_half_width: float = 0.03      # m, finger bases at x = -/+ this
-    l1: float = 0.08                   # m, proximal link length
-    l2: float = 0.06                   # m, distal link length
-    link_radius: float = 0.005         # m, links are capsules of this radius
-    tip_radius: float = 0.006          # m, fingertip sphere radius
-    disk_radius: float = 0.02          # m, the held disk (R)
-    k_q: float = 1.0                   # N m / rad, joint stiffness K_q = k_q I (eq. 5)
-    k_c: float = 2000.0                # N / m, contact stiffness K_c = k_c I (eq. 4)
-    epsilon: float = 1.0               # N, relaxed constraint C(q_r) = max |f_n| <= epsilon (Sec. III-B)
-    w: tuple = (0.0, 0.0, 0.0)         # N, N, N m: external wrench on the disk (eq. 2)
-    obstacle_center: tuple = (0.0, 0.125)  # m, the spherical obstacle (a circle in the plane)
-    obstacle_radius: float = 0.025     # m
-    start_disk: tuple = (-0.05, 0.09, 0.0)  # m, m, rad: disk pose at the start (Fig. 9a)
-    goal_disk: tuple = (0.05, 0.09, 0.0)    # m, m, rad: disk pose at the goal (Fig. 9j)
+    base_half_width: float = param(0.03, lo=0.0, lo_open=True, doc='m, finger bases at x = -/+ this')
+    l1: float = param(0.08, lo=0.0, lo_open=True, doc='m, proximal link length')
+    l2: float = param(0.06, lo=0.0, lo_open=True, doc='m, distal link length')
+    link_radius: float = param(0.005, lo=0.0, lo_open=True, doc='m, links are capsules of this radius')
+    tip_radius: float = param(0.006, lo=0.0, lo_open=True, doc='m, fingertip sphere radius')
+    disk_radius: float = param(0.02, lo=0.0, lo_open=True, doc='m, the held disk (R)')
+    k_q: float = param(1.0, lo=0.0, lo_open=True, doc='N m / rad, joint stiffness K_q = k_q I (eq. 5)')
+    k_c: float = param(2000.0, lo=0.0, lo_open=True, doc='N / m, contact stiffness K_c = k_c I (eq. 4)')
+    epsilon: float = param(1.0, lo=0.0, lo_open=True, doc='N, relaxed constraint C(q_r) = max |f_n| <= epsilon (Sec. III-B)')
+    w: tuple = param((0.0, 0.0, 0.0), check=_finite(3), text="3 finite numbers", doc="N, N, N m: external wrench on the disk (eq. 2)")
+    obstacle_center: tuple = param((0.0, 0.125), check=_finite(2), text="2 finite numbers",
+                                   doc="m, the spherical obstacle (a circle in the plane)")
+    obstacle_radius: float = param(0.025, lo=0.0, doc='m')
+    start_disk: tuple = param((-0.05, 0.09, 0.0), check=_finite(3), text="3 finite numbers",
+                              doc="m, m, rad: disk pose at the start (Fig. 9a)")
+    goal_disk: tuple = param((0.05, 0.09, 0.0), check=_finite(3), text="3 finite numbers",
+                             doc="m, m, rad: disk pose at the goal (Fig. 9j)")
     # joint limits: finger 1 (left) keeps its elbow out to the left, finger 2 to the right, so
     # that the grasp manifold C(q) = 0 is one connected sheet (no elbow flips through singularities)
-    q_lo: tuple = (-0.6, -2.6, -1.6, 0.05)   # rad
-    q_hi: tuple = (1.6, -0.05, 0.6, 2.6)     # rad
+    q_lo: tuple = param((-0.6, -2.6, -1.6, 0.05), check=_finite(4), text="4 finite numbers", doc="rad, lower joint limits")
+    q_hi: tuple = param((1.6, -0.05, 0.6, 2.6), check=_finite(4), text="4 finite numbers", doc="rad, upper joint limits")
+
+    def validate(self) -> None:
+        super().validate()
+        if not all(lo < hi for lo, hi in zip(self.q_lo, self.q_hi)):
+            raise ValueError(f"HandProblem: q_lo = {self.q_lo!r} must be below q_hi = {self.q_hi!r} joint by joint")
 
     @property
     def d(self) -> int:
