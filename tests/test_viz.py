@@ -187,3 +187,21 @@ def test_plots():
     assert len(f3.axes[0].patches) == 4
     assert np.isnan(f3.axes[0].patches[3].get_height())
     plt.close("all")
+
+
+def test_animation_html_needs_no_network():
+    """matplotlib's player links Font Awesome from a CDN; ours has no external link and text buttons."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib import animation
+
+    fig, ax = plt.subplots()
+    anim = animation.FuncAnimation(fig, lambda j: ax.plot([0, j]), frames=3)
+    raw = anim.to_jshtml()
+    plt.close(fig)
+    assert "font-awesome" in raw  # what the test guards against
+    html = plots.offline_jshtml(raw)
+    assert "https://" not in html and 'class="fa' not in html
+    assert 'onclick="anim' in html and "\u25b6" in html  # the player and its play button stay

@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from pacman_lab.viz.plots import offline_jshtml
+
 from . import tasks as tk
 from .models import Capsule, Disk
 
@@ -143,6 +145,6 @@ def animation_html(t, n_frames: int = 40) -> str:
         ax.set_title(f"{t.task}  t = {t.series['t'][idx[j]]:.2f} s")
 
     anim = animation.FuncAnimation(fig, frame, frames=len(idx), interval=150)
-    html = anim.to_jshtml(default_mode="loop")
+    html = offline_jshtml(anim.to_jshtml(default_mode="loop"))
     plt.close(fig)
     return html

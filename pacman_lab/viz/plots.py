@@ -4,14 +4,17 @@
   candidate grasp poses around an object (A.2 Fig. 5-6, A.1 Fig. 9).
 * ``time_series``: signals against time with bounds (joint angles and limits, A.1 Fig. 7).
 * ``bar_comparison``: our numbers beside the paper's (A.2 Table I style).
+* ``offline_jshtml``: a matplotlib animation's HTML player with no network access.
 
 Every function takes an optional ``ax`` and returns the ``Figure``; nothing is shown or saved.
 """
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
-__all__ = ["pose_scatter", "time_series", "bar_comparison", "mesh_projection"]
+__all__ = ["pose_scatter", "time_series", "bar_comparison", "mesh_projection", "offline_jshtml"]
 
 _AX = {"x": 0, "y": 1, "z": 2}
 
@@ -122,3 +125,17 @@ def notebook_figures(results) -> dict:
     for fig in figs.values():
         plt.close(fig)
     return figs
+
+
+# matplotlib's player draws its buttons with Font Awesome from a CDN, which an offline reader
+# cannot reach (the buttons come out blank): the same buttons with plain characters instead
+_FA_LINK = re.compile(r'<link rel="stylesheet"\s+href="https://[^"]*font-awesome[^"]*">\s*')
+_FA_ICONS = {"fa fa-minus": "\u2212", "fa fa-fast-backward": "|\u25c0\u25c0", "fa fa-step-backward": "|\u25c0",
+             "fa fa-play fa-flip-horizontal": "\u25c0", "fa fa-pause": "||", "fa fa-play": "\u25b6",
+             "fa fa-step-forward": "\u25b6|", "fa fa-fast-forward": "\u25b6\u25b6|", "fa fa-plus": "+"}
+
+
+def offline_jshtml(html: str) -> str:
+    """``Animation.to_jshtml`` output that needs no network: no CDN stylesheet, text buttons."""
+    html = _FA_LINK.sub("", html)
+    return re.sub(r'<i class="(fa [^"]+)"></i>', lambda m: _FA_ICONS.get(m.group(1), m.group(0)), html)
