@@ -1,6 +1,6 @@
 """The PaCMan Object Database: where the scans are, sha256 checks, download, mesh loading (STL, OBJ, PLY).
 
-Search order for a scan (issue 2, Sec. 3), first hit wins:
+Search order for a scan, first hit wins:
 
 1. ``$PACMAN_OBJECT_DB/<path>`` (a checkout or copy of the database),
 2. ``../shared/pacman-object-database/<path>`` beside the repository,

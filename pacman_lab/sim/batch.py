@@ -1,6 +1,6 @@
 """Resumable batch runner: N independent trials over the cores, one JSON line per finished trial.
 
-Issue 2, Sec. 5: every trial's inputs, outcome, metrics and failure reason go to an append-only
+Every trial's inputs, outcome, metrics and failure reason go to an append-only
 cache (JSON lines, each flushed and fsync'ed), so a killed run resumes where it stopped and
 skips finished trials; a trial that raises, returns a non-finite number or an exploding value
 (|x| > ``max_abs``, e.g. a PhysX blow-up) is recorded ``failed`` with its reason and never stops

@@ -52,7 +52,7 @@ class PhysicsParams(ParamGroup):
       enhanced determinism, which ``sim.scene`` keeps for bit-identical reruns, 4.0x without
       PCM, which changed one outcome, 3.3x with friction only in the last iterations).
       contact_offset = 2 mm: contacts are generated within this gap; a small value keeps
-        the number of near-miss pairs (Python-side cost, STACK-NOTES) low.
+        the number of near-miss pairs (their Python-side processing costs about a millisecond per few hundred) low.
     Phases (A.1 Sec. V, PaperValue ``A1.protocol``)
       phase1 = 3 s with the support plane (free closure takes ~2 s), phase2 = 2 s without.
     Motor torque curve (the same for every trial)
@@ -64,15 +64,15 @@ class PhysicsParams(ParamGroup):
         eta = 1.5 Nm, the object dropped); at 3 Nm the free closure ends at the mechanical
         limits (the fully closed hand of A.1 Fig. 7) and a wrapped finger still pushes with
         ~2 Nm per joint.
-    Hand (MODEL-FACTS)
-      joint elasticity E = 1 Nm/rad and synergy R from MODEL-FACTS (``SoftHand``);
+    Hand (numbers of CentroEPiaggio/pisa-iit-soft-hand)
+      joint elasticity E = 1 Nm/rad and synergy R from the SoftHand description (``SoftHand``);
       joint_damping = 0.05 Nm s/rad stands for the joint friction that A.1 models with the
         damping of its springs (time constant d/E = 50 ms, well below the 1.5 s ramp);
       twin_coupling = 20 Nm/rad (twin model only): spring on q_b - q_a of each SR joint (the
         ADAMS gear-wheel constraint, A.1 Fig. 5c), 10x the half-joint spring 2E; its targets
         are refreshed every ``coupling_every`` = 1 step: refreshing every 2nd step halves the
         Python cost but flipped marginal grasps on the test cylinder, so we pay it;
-      finger_mass_scale = 1: the finger links keep the MODEL-FACTS masses (5-15 g). With the
+      finger_mass_scale = 1: the finger links keep the description's masses (5-15 g). With the
         hand fixed and gravity off mass changes no quasi-static equilibrium, only how well
         PhysX conditions the links, yet it changed outcomes even at dt 1/1000 (twin model,
         pot: 5/24 stable at scale 1, 11/24 at scale 4), so it stays at the model's values;
@@ -118,7 +118,7 @@ class PhysicsParams(ParamGroup):
     coupling_every: int = param(1, lo=1, unit="steps",
                                 doc="twin model: steps between coupling-target updates (2 flipped grasps)")
     finger_mass_scale: float = param(1.0, lo=0.0, lo_open=True,
-                                     doc="x MODEL-FACTS masses of the finger links (fidelity study knob)")
+                                     doc="x the SoftHand description's finger-link masses (fidelity study knob)")
     finger_inertia_floor: float = param(0.0, lo=0.0, unit="kg m^2",
                                         doc="lower bound on finger link moments (study knob; 0: none)")
     joint_armature: float = param(1e-5, lo=0.0, unit="kg m^2",
